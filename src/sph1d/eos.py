@@ -28,9 +28,16 @@ STIFFENED = 2
 @njit(cache=True, error_model="numpy")
 def pressure_and_sound_speed(code, params, rho, e):
     """Return (P, c) arrays for density rho and specific internal energy e."""
+    p = np.empty(rho.size)
+    c = np.empty(rho.size)
+    eos_fill(code, params, rho, e, p, c)
+    return p, c
+
+
+@njit(cache=True, error_model="numpy")
+def eos_fill(code, params, rho, e, p, c):
+    """Write P and c for density rho and specific internal energy e into p and c."""
     n = rho.size
-    p = np.empty(n)
-    c = np.empty(n)
     if code == IDEAL:
         gm1 = params[0] - 1.0
         for i in range(n):
@@ -45,7 +52,6 @@ def pressure_and_sound_speed(code, params, rho, e):
         for i in range(n):
             p[i] = gm1 * rho[i] * e[i] - params[0] * params[1]
             c[i] = math.sqrt(max(params[0] * (p[i] + params[1]) / rho[i], 0.0))
-    return p, c
 
 
 class EquationOfState:
