@@ -129,6 +129,16 @@ class SPHSection:
 
 
 @dataclass
+class EngineSection:
+    """[engine]: how the steps are computed (the results do not depend on it)."""
+
+    path: str = option("auto", "auto (fused where supported), fused (one compiled call per step) or plain (the reference path)",
+                       choices=("auto", "fused", "plain"))
+    threads: int = option(0, "threads of the fused step: 0 = all cores from engine.parallel_from particles up, else this many")
+    parallel_from: int = option(50000, "with engine.threads = 0: the number of particles from which all cores are used")
+
+
+@dataclass
 class OutputSection:
     """[output]: file names."""
 
@@ -147,6 +157,7 @@ class Config:
     boundaries: BoundariesSection = field(default_factory=BoundariesSection)
     time: TimeSection = field(default_factory=TimeSection)
     sph: SPHSection = field(default_factory=SPHSection)
+    engine: EngineSection = field(default_factory=EngineSection)
     output: OutputSection = field(default_factory=OutputSection)
 
     def copy(self) -> "Config":
@@ -320,6 +331,8 @@ def validate(config: Config) -> None:
         value = getattr(s, name)
         need(value >= 0.0 and math.isfinite(value), f"sph.{name} = {value!r} must be >= 0")
     need(s.axis_factor > 0.0, f"sph.axis_factor = {s.axis_factor!r} must be > 0")
+    need(config.engine.threads >= 0, f"engine.threads = {config.engine.threads!r} must be >= 0 (0: automatic)")
+    need(config.engine.parallel_from >= 1, f"engine.parallel_from = {config.engine.parallel_from!r} must be >= 1")
     _validate_regions(config)
     # boundaries
     need(b.right != "centre", "boundaries.right = 'centre': the centre can only be the left end")

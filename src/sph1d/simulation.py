@@ -34,6 +34,7 @@ from sph1d.integrators import INTEGRATORS
 from sph1d.problems import check, get_problem
 from sph1d.scheme import SPHScheme
 from sph1d.state import ParticleState
+from sph1d.stepper import make_stepper
 
 log = logging.getLogger(__name__)
 
@@ -181,6 +182,14 @@ class Simulation:
         self.integrator = INTEGRATORS[config.time.integrator]
         self.state = initial_state(config, self.eos)
         self.rates = self.scheme.rates(self.state)
+        engine, time_cfg = config.engine, config.time
+        try:
+            self.stepper = make_stepper(
+                self.scheme, self.integrator, self.state.n, engine.path, engine.threads, engine.parallel_from,
+                time_cfg.courant, time_cfg.force_factor,
+            )
+        except ValueError as err:
+            raise ConfigError(str(err)) from None
         self.initial = self.state.copy()
         self._check(self.state, 0)
 
@@ -196,7 +205,7 @@ class Simulation:
         cfg = self.config.time
         times = sorted({t for t in cfg.outputs if t > cfg.t_start} | {cfg.t_end})
         dt_floor = cfg.dt_min * (cfg.t_end - cfg.t_start)
-        state, rates, scheme = self.state, self.rates, self.scheme
+        state, rates, scheme, stepper = self.state, self.rates, self.scheme, self.stepper
         mass0, energy0 = state.total_mass(), state.total_energy()
         work = 0.0
         step = 0
@@ -207,7 +216,7 @@ class Simulation:
         started = time.perf_counter()
         for t_next in times:
             while state.t < t_next:
-                limit = scheme.time_step(state, rates, cfg.courant, cfg.force_factor)
+                limit = stepper.time_step(state, rates, cfg.courant, cfg.force_factor)
                 dt = min(limit.dt, cfg.dt_max)
                 remaining = t_next - state.t
                 landing = dt >= remaining * (1.0 - 1e-12)
@@ -225,7 +234,7 @@ class Simulation:
                     )
                 limits[limit.criterion] = limits.get(limit.criterion, 0) + 1
                 try:
-                    new, new_rates, (work_left, work_right) = self.integrator.step(scheme, state, rates, dt)
+                    new, new_rates, (work_left, work_right), suspect = stepper.step(state, rates, dt)
                 except (ArithmeticError, ValueError) as err:
                     raise SimulationError(
                         f"step {step + 1} from t = {state.t:.6g} with dt = {dt:.3g} failed: {err}",
@@ -236,7 +245,10 @@ class Simulation:
                     new.t = t_next
                 if scheme.left.name == "periodic":
                     _wrap_periodic(new, new_rates, self.config.geometry.r_min, self.config.geometry.r_max)
-                self._check(new, step, previous=state)
+                if suspect:
+                    self._check(new, step, previous=state)
+                else:
+                    self._check_ends(new, step, previous=state)
                 if scheme.left.moving:
                     work += work_left
                 if scheme.right.moving:
@@ -247,6 +259,8 @@ class Simulation:
             snapshots.append(state.copy())
             if on_snapshot:
                 on_snapshot(snapshots[-1], step)
+        if stepper.name != "plain":
+            state = state.copy()  # the stepper's buffers are reused by later steps
         self.state, self.rates = state, rates
         balance = Balance(mass0, state.total_mass(), energy0, state.total_energy(), work)
         return RunResult(
@@ -300,6 +314,16 @@ class Simulation:
         if crossed.size:
             i = int(crossed[0])
             fail(f"particles {i} and {i + 1} crossed (r = {state.r[i]:.8g} and {state.r[i + 1]:.8g})")
+        self._check_ends(state, step, previous)
+
+    def _check_ends(self, state: ParticleState, step: int, previous: ParticleState | None = None) -> None:
+        """Raise SimulationError if the first or last particle went through its boundary."""
+        t = state.t
+        last = previous if previous is not None else state
+
+        def fail(message):
+            raise SimulationError(f"{message} at t = {t:.6g}, step {step}", t=t, step=step, last_state=last)
+
         left, right = self.scheme.left, self.scheme.right
         x_left = left.position(t) if left.ghosts else (0.0 if left.name == "centre" else -math.inf)
         x_right = right.position(t) if right.ghosts else math.inf
