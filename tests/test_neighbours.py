@@ -27,3 +27,20 @@ def test_windows_are_tight_on_a_lattice():
     lo, hi = neighbour_windows(r, np.full(100, 1.0))
     # |d| < 2 on a unit lattice: the nearest neighbour on each side only
     assert np.all(hi[1:-1] - lo[1:-1] == 2)
+
+
+def test_windows_keep_pairs_at_the_edge_of_the_kernel():
+    """On the equal-mass Sod tube (a lattice with h = 2 dx) some pairs sit at |r_i - r_j| = 2 h_ij
+    to the last bit; windows built from the rounded r_i - 2 h_i lost 84 of them."""
+    import sph1d
+
+    simulation = sph1d.Simulation(sph1d.load_config("sod", n=200, overrides=["particles.spacing=equal-mass"]))
+    (r, _, _, _, _, h, _), _ = simulation.scheme._extend(simulation.state)
+    lo, hi = neighbour_windows(r, h)
+    d = np.abs(r[:, None] - r[None, :])
+    interacting = ~(d >= 2.0 * (0.5 * (h[:, None] + h[None, :])))
+    edge = np.abs(d - (h[:, None] + h[None, :])) < 1e-15 * d.max()
+    assert np.count_nonzero(edge & interacting) > 0  # the case is there
+    for i in range(r.size):
+        js = np.flatnonzero(interacting[i])
+        assert lo[i] <= js.min() and js.max() <= hi[i]
