@@ -136,6 +136,7 @@ class FusedStepper:
         S, Q = self._S[0], self._Q[0]
         for row, name in enumerate(("r", "u", "e", "rho", "p", "c", "m", "h")):
             S[row] = getattr(state, name)
+        self._S[1][fused.SM] = state.m  # constant: the steps do not copy it
         for row, name in ((fused.QRHO, "drho"), (fused.QU, "du"), (fused.QE, "de"), (fused.QX, "drift"), (fused.QV, "vsig")):
             Q[row] = getattr(rates, name)
         self._limit = None

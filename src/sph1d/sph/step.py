@@ -66,7 +66,7 @@ from numba import njit, prange, uint64
 from sph1d.eos import eos_fill
 from sph1d.kernels import _SIGMA, w1
 from sph1d.sph.axis import axis_kernel
-from sph1d.sph.ghosts import MIRROR, _mirror, _needed, _reach
+from sph1d.sph.ghosts import MIRROR, _mirror
 from sph1d.sph.rates import OMANG, near_axis
 
 BLOCK = 512  # real particles per block of the pair loops
@@ -421,7 +421,7 @@ def _kick_drift(integrator, dt, S0, Q0, S1, H, lo, hi):
     Leapfrog (kick-drift-kick): H holds u and e after the half kick, S1 the
     drifted positions and the predicted u, e; Euler: S1 is the new state.
     (rho is not updated: with summation density its rate is zero and the
-    evaluation sets it.)
+    evaluation sets it; m is constant and both buffers hold it.)
     """
     half = 0.5 * dt
     if integrator == LEAPFROG:
@@ -439,8 +439,6 @@ def _kick_drift(integrator, dt, S0, Q0, S1, H, lo, hi):
             S1[SU, i] = u
             S1[SE, i] = S0[SE, i] + dt * Q0[QE, i]
             S1[SR, i] = S0[SR, i] + dt * (u + Q0[QX, i])
-    for i in range(lo, hi):
-        S1[SM, i] = S0[SM, i]
 
 
 @njit(cache=True, error_model="numpy")
@@ -519,6 +517,28 @@ def _fill_ghosts(X, S, nu, n, n_left, n_right, left_kind, x_left, u_left, right_
         X[XMU, x] = X[XM, x] / rnu
         X[XA, x] = X[XP, x] / (X[XRHO, x] * X[XRHO, x])
         X[XW, x] = rnu * X[XU, x]
+
+
+@njit(cache=True, error_model="numpy")
+def _wall_reach(r, h, x_wall, from_left, lo, hi):
+    """max (h_i - d_i) over particles lo..hi-1, d the distance to the wall (ghosts._reach)."""
+    best = -np.inf
+    for i in range(lo, hi):
+        d = r[i] - x_wall if from_left else x_wall - r[i]
+        best = max(best, h[i] - d)
+    return best
+
+
+@njit(cache=True, error_model="numpy")
+def _wall_needed(r, h, x_wall, from_left, reach, lo, hi):
+    """The ghosts that particles lo..hi-1 call for, counted from the wall (ghosts._needed)."""
+    n = r.size
+    count = 0
+    for i in range(lo, hi):
+        d = r[i] - x_wall if from_left else x_wall - r[i]
+        if d - h[i] < reach:
+            count = max(count, i + 1 if from_left else n - i)
+    return count
 
 
 @njit(cache=True, error_model="numpy")
@@ -635,36 +655,55 @@ def _block_finish(integrator, dt, S1, Q1, H, T, eos_code, eos_params, uses_energ
             S1[SE, i] = H[1, i] + half * Q1[QE, i]
         eos_fill(eos_code, eos_params, S1[SRHO, lo:hi], S1[SE, lo:hi], S1[SP, lo:hi], S1[SC, lo:hi])
     # the limits of SPHScheme.time_step: courant h / vsig and force_factor sqrt(h / |du|), nan -> inf
-    for i in range(lo, hi):
-        h = S1[SH, i]
-        sig = courant * h / Q1[QV, i]
-        acc = force_factor * math.sqrt(h / abs(Q1[QU, i]))
+    for i in range(lo, hi):  # (two loops: each is SIMD code, one would not be)
+        sig = courant * S1[SH, i] / Q1[QV, i]
         T[0, i] = sig if sig == sig else np.inf
+    for i in range(lo, hi):
+        acc = force_factor * math.sqrt(S1[SH, i] / abs(Q1[QU, i]))
         T[1, i] = acc if acc == acc else np.inf
     for row in range(2):
-        best = np.inf
-        for i in range(lo, hi):
-            best = min(best, T[row, i])
+        best = _minimum(T[row], lo, hi)
         at = lo
         while at < hi - 1 and not (T[row, at] == best):
             at += 1
         dtb[row, blk] = best
         ib[row, blk] = at
     # the cheap checks; Simulation._check finds and reports what failed
-    bad = 0.0
+    not_finite = False
     not_positive = False
     negative = False
     for i in range(lo, hi):
         total = S1[SR, i] + S1[SU, i] + S1[SRHO, i] + S1[SE, i] + S1[SP, i]
-        bad += total - total  # nan unless all five are finite (or it overflows: then a false alarm)
+        not_finite |= not (total - total == 0.0)  # nan unless all five are finite (overflow: a false alarm)
         not_positive |= not (S1[SRHO, i] > 0.0)
         negative |= S1[SE, i] < 0.0
     n = S1.shape[1]
     unordered = False
     for i in range(lo, min(hi, n - 1)):
         unordered |= not (S1[SR, i + 1] - S1[SR, i] > 0.0)
-    flags[blk] = (NOT_FINITE * (not (bad == 0.0)) + NOT_POSITIVE * not_positive
+    flags[blk] = (NOT_FINITE * not_finite + NOT_POSITIVE * not_positive
                   + NEGATIVE_ENERGY * (negative and uses_energy) + NOT_ORDERED * unordered)
+
+
+@njit(cache=True, error_model="numpy")
+def _minimum(x, lo, hi):
+    """min(x[lo:hi]) (inf if empty), with eight independent partial minima."""
+    m0 = m1 = m2 = m3 = m4 = m5 = m6 = m7 = np.inf
+    i = lo
+    while i + 8 <= hi:
+        m0 = min(m0, x[i])
+        m1 = min(m1, x[i + 1])
+        m2 = min(m2, x[i + 2])
+        m3 = min(m3, x[i + 3])
+        m4 = min(m4, x[i + 4])
+        m5 = min(m5, x[i + 5])
+        m6 = min(m6, x[i + 6])
+        m7 = min(m7, x[i + 7])
+        i += 8
+    while i < hi:
+        m0 = min(m0, x[i])
+        i += 1
+    return min(min(min(m0, m1), min(m2, m3)), min(min(m4, m5), min(m6, m7)))
 
 
 def _fused_step(integrator, dt, S0, Q0, S1, Q1, H, T, X, reach, kb, spans_buf, dtb, ib, flags, out,
@@ -697,12 +736,29 @@ def _fused_step(integrator, dt, S0, Q0, S1, Q1, H, T, X, reach, kb, spans_buf, d
     for blk in prange(nb):
         _spacing_h(r, S1[SH], hf2, first_gap, last_gap, blk * BLOCK, min(n, (blk + 1) * BLOCK))
     h = S1[SH]
+    # how many ghosts each wall needs (ghosts.with_ghosts), per block
+    for blk in prange(nb):
+        lo = blk * BLOCK
+        hi = min(n, (blk + 1) * BLOCK)
+        dtb[0, blk] = _wall_reach(r, h, x_left, True, lo, hi)
+        dtb[1, blk] = _wall_reach(r, h, x_right, False, lo, hi)
+    reach_left = -np.inf
+    reach_right = -np.inf
+    for blk in range(nb):
+        reach_left = max(reach_left, dtb[0, blk])
+        reach_right = max(reach_right, dtb[1, blk])
+    for blk in prange(nb):
+        lo = blk * BLOCK
+        hi = min(n, (blk + 1) * BLOCK)
+        ib[0, blk] = _wall_needed(r, h, x_left, True, reach_left, lo, hi) if left_kind == MIRROR else 0
+        ib[1, blk] = _wall_needed(r, h, x_right, False, reach_right, lo, hi) if right_kind == MIRROR else 0
     n_left = 0
     n_right = 0
-    if left_kind == MIRROR:
-        n_left = min(_needed(r, h, x_left, True, _reach(r, h, x_left, True)), n)
-    if right_kind == MIRROR:
-        n_right = min(_needed(r, h, x_right, False, _reach(r, h, x_right, False)), n)
+    for blk in range(nb):
+        n_left = max(n_left, ib[0, blk])
+        n_right = max(n_right, ib[1, blk])
+    n_left = min(n_left, n)
+    n_right = min(n_right, n)
     nx = n_left + n + n_right
     out[6] = n_left
     out[7] = n_right
