@@ -108,6 +108,8 @@ class TimeSection:
     force_factor: float = option(0.25, "factor of the acceleration limit sqrt(h/|a|)")
     dt_max: float = option(math.inf, "largest allowed time step")
     dt_min: float = option(1e-12, "smallest allowed time step, as a fraction of t_end - t_start (collapse)")
+    stepping: str = option("global", "global (one time step for all particles) or block (power-of-two steps per chunk of particles)",
+                           choices=("global", "block"))
 
 
 @dataclass

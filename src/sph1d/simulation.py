@@ -35,6 +35,7 @@ from sph1d.problems import check, get_problem
 from sph1d.scheme import SPHScheme
 from sph1d.state import ParticleState
 from sph1d.stepper import make_stepper
+from sph1d.timesteps import BlockError, BlockStepper, block_unsupported
 
 log = logging.getLogger(__name__)
 
@@ -86,6 +87,11 @@ class RunResult:
     balance: Balance
     energy_uses: bool = True
     limits: dict[str, int] = field(default_factory=dict)
+    particle_steps: int = 0  # particle updates; steps x n with global steps
+
+    def __post_init__(self):
+        if not self.particle_steps:
+            self.particle_steps = self.steps * self.final.n
 
     @property
     def initial(self) -> ParticleState:
@@ -190,6 +196,12 @@ class Simulation:
             )
         except ValueError as err:
             raise ConfigError(str(err)) from None
+        self.blocks = None
+        if time_cfg.stepping == "block":
+            why = block_unsupported(self.scheme, time_cfg.integrator)
+            if why:
+                raise ConfigError(f"time.stepping = 'block' does not support {why}")
+            self.blocks = BlockStepper(self.scheme, self.state.n, time_cfg.courant, time_cfg.force_factor)
         self.initial = self.state.copy()
         self._check(self.state, 0)
 
@@ -202,6 +214,8 @@ class Simulation:
     ) -> RunResult:
         """Advance to the end time; ``on_snapshot(state, step)`` at t_start and every output time,
         ``on_step(state, dt, step)`` after every step."""
+        if self.blocks is not None:
+            return self._run_blocks(on_snapshot, on_step)
         cfg = self.config.time
         times = sorted({t for t in cfg.outputs if t > cfg.t_start} | {cfg.t_end})
         dt_floor = cfg.dt_min * (cfg.t_end - cfg.t_start)
@@ -267,6 +281,79 @@ class Simulation:
             config=self.config, final=state, snapshots=snapshots, steps=step,
             wall_time=time.perf_counter() - started, balance=balance,
             energy_uses=self.eos.uses_energy, limits=limits,
+        )
+
+    def _run_blocks(self, on_snapshot, on_step) -> RunResult:
+        """The run with block time steps: all particles meet at every output time (and every dt_max).
+
+        ``on_step`` is called after every substep with the particles as they
+        are (each on its own step; synchronised only at the output times).
+        """
+        cfg = self.config.time
+        times = sorted({t for t in cfg.outputs if t > cfg.t_start} | {cfg.t_end})
+        dt_floor = cfg.dt_min * (cfg.t_end - cfg.t_start)
+        blocks, scheme = self.blocks, self.scheme
+        state, rates = self.state, self.rates
+        mass0, energy0 = state.total_mass(), state.total_energy()
+        work = 0.0
+        steps = particle_steps = 0
+        levels: dict[str, int] = {}
+        snapshots = [state.copy()]
+        if on_snapshot:
+            on_snapshot(snapshots[-1], 0)
+        blocks.load(state, rates)
+        started = time.perf_counter()
+
+        def substep(current, dt, k):
+            if on_step:
+                on_step(current, dt, steps + k)
+
+        for t_next in times:
+            while state.t < t_next:
+                t1 = t_next if t_next - state.t <= cfg.dt_max * (1.0 + 1e-12) else state.t + cfg.dt_max
+                try:
+                    done = blocks.advance(state.t, t1, dt_floor, substep)
+                except BlockError as err:
+                    self._block_failure(err, steps, state)
+                except (ArithmeticError, ValueError) as err:
+                    raise SimulationError(f"block steps from t = {state.t:.6g} failed: {err}",
+                                          t=state.t, step=steps, last_state=state) from err
+                steps += done.substeps
+                particle_steps += done.particle_steps
+                key = f"finest level {done.finest}"
+                levels[key] = levels.get(key, 0) + done.substeps
+                if scheme.left.moving:
+                    work += done.work_left
+                if scheme.right.moving:
+                    work += done.work_right
+                new = blocks.state(t1)
+                self._check(new, steps, previous=state)
+                state = new.copy()
+            snapshots.append(state.copy())
+            if on_snapshot:
+                on_snapshot(snapshots[-1], steps)
+        self.state, self.rates = state, blocks.rates()
+        balance = Balance(mass0, state.total_mass(), energy0, state.total_energy(), work)
+        return RunResult(
+            config=self.config, final=state, snapshots=snapshots, steps=steps,
+            wall_time=time.perf_counter() - started, balance=balance,
+            energy_uses=self.eos.uses_energy, limits=levels, particle_steps=particle_steps,
+        )
+
+    def _block_failure(self, err: BlockError, steps: int, last: ParticleState):
+        """Turn a BlockError into the SimulationError the global steps would raise."""
+        current = err.state
+        if err.kind == "check":
+            self._check(current, steps, previous=last)
+            raise SimulationError(f"a block step failed its checks at t = {err.t:.6g}", t=err.t, step=steps,
+                                  last_state=last)
+        i = err.particle
+        dt_floor = self.config.time.dt_min * (self.config.time.t_end - self.config.time.t_start)
+        raise SimulationError(
+            f"time step collapsed (below {dt_floor:.3g}) at t = {err.t:.6g}, substep {steps}: "
+            f"limited by particle {i} at r = {current.r[i]:.6g} "
+            f"(rho = {current.rho[i]:.4g}, u = {current.u[i]:.4g}, c = {current.c[i]:.4g}, h = {current.h[i]:.4g})",
+            t=err.t, step=steps, last_state=last,
         )
 
     def compare(self, state: ParticleState):
