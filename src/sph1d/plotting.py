@@ -11,8 +11,6 @@ from contextlib import contextmanager
 from importlib import resources
 from typing import Sequence
 
-import numpy as np
-
 PANELS = (
     ("velocity", "u", "velocity U"),
     ("density", "rho", "density ρ"),
@@ -58,6 +56,7 @@ def profile_figure(
                 ax.plot(state.r, getattr(state, short), linestyle=LINE_STYLES[k % len(LINE_STYLES)],
                         color="black" if k % 2 == 0 else "0.4", marker="." if len(states) == 1 else None,
                         markersize=2.5, lw=0.9, label=name)
+            _limit_to_particles(ax, [getattr(state, short) for state, _ in states])
             ax.set_xlabel(xlabel)
             ax.set_ylabel(label)
         for ax in list(axes.flat)[len(panels):]:
@@ -69,6 +68,20 @@ def profile_figure(
         return fig
 
 
+def _limit_to_particles(ax, values) -> None:
+    """Keep the y-range on the particles when a reference runs off to infinity (Sedov's E at r = 0)."""
+    import numpy as np
+
+    finite = np.concatenate([np.asarray(v)[np.isfinite(v)] for v in values]) if values else np.array([])
+    if finite.size == 0:
+        return
+    lo, hi = float(finite.min()), float(finite.max())
+    span = max(hi - lo, 1e-300)
+    bottom, top = ax.get_ylim()
+    if top > hi + 2.0 * span or bottom < lo - 2.0 * span:
+        ax.set_ylim(max(bottom, lo - 0.1 * span), min(top, hi + 0.1 * span))
+
+
 def error_figure(h, errors: dict[str, Sequence[float]], *, title: str = "", ylabel: str = "L1 error of ρ"):
     """Log-log error against the spacing h, one line per method."""
     markers = ("o", "s", "^", "v", "D", "x", "+", "*")
@@ -77,7 +90,6 @@ def error_figure(h, errors: dict[str, Sequence[float]], *, title: str = "", ylab
         for k, (name, values) in enumerate(errors.items()):
             ax.loglog(h, values, marker=markers[k % len(markers)], linestyle="-" if k == 0 else "--",
                       color="black" if k == 0 else "0.4", label=name)
-        h = np.asarray(h, dtype=float)
         ax.set_xlabel("h")
         ax.set_ylabel(ylabel)
         ax.legend(loc="best")

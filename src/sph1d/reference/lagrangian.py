@@ -7,14 +7,16 @@ construction).  Each face carries the star state (P*, u*) of the Riemann
 problem between its two neighbouring face states, and
 
     dx_f/dt = u*_f,
-    m_j du_j/dt = -(A_{j+1} (P*_{j+1} - P_j) - A_j (P*_j - P_j)),
+    m_j du_j/dt = -(A_j + A_{j+1})/2 (P*_{j+1} - P*_j),
     m_j dE_j/dt = -(A_{j+1} P*_{j+1} u*_{j+1} - A_j P*_j u*_j),
 
 with face areas A = x^nu.  The momentum line is the integral of
--r^nu dP/dr over the cell, the geometric part int P dA taken as P_j (A_{j+1} - A_j)
-and arranged so that a uniform pressure cancels exactly; mass is conserved
-exactly and total energy to round-off (the telescoping flux form), up to the
-work of moving boundaries.  This is Godunov's scheme in Lagrangian form
+-r^nu dP/dr = -d(r^nu P)/dr + P d(r^nu)/dr over the cell with the geometric
+part int P dA taken with the mean face pressure (P*_j + P*_{j+1})/2: a
+uniform pressure cancels exactly, and the pressure on the centre face (area
+0) still acts on the centre cell, which a cold gas converging on the centre
+(Noh's problem) needs.  Mass is conserved exactly and total energy to
+round-off (the telescoping flux form), up to the work of moving boundaries.  This is Godunov's scheme in Lagrangian form
 (Godunov et al., *Numerical Solution of Multidimensional Problems of Gas
 Dynamics*, 1976; Toro 2009, sect. 1.6 for the equations in mass coordinates).
 
@@ -39,7 +41,7 @@ from numba import njit
 from sph1d.reference.errors import ReferenceSolverError
 from sph1d.reference.grid_geometry import cell_volumes, courant_width, shell
 from sph1d.reference.reconstruction import limited_slope
-from sph1d.reference.riemann import IDEAL, star_state, wall_pressure
+from sph1d.reference.riemann import HLLC, IDEAL, hllc_stars, star_state, wall_pressure
 
 BAD_DENSITY = 1
 BAD_PRESSURE = 2
@@ -54,7 +56,7 @@ _BAD_MESSAGES = {
 _ROUND_OFF = 1e-10  # relative size of a negative internal energy taken for round-off of a cold gas
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _power(x, nu):
     if nu == 0:
         return 1.0
@@ -63,7 +65,7 @@ def _power(x, nu):
     return x * x
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def lagrangian_rates(x, mass, u, en, nu, order, limiter, eos, solver, gamma, csq, left_velocity, right_velocity,
                      geometric_width, area, rho, p, wl, wr, ustar, pstar, du_dt, de_dt):
     """Face states, face Riemann solutions and the rates of u and E; return (dt limit, bad index, code).
@@ -113,11 +115,14 @@ def lagrangian_rates(x, mass, u, en, nu, order, limiter, eos, solver, gamma, csq
                 rp, up, pp, cp = r0, 2.0 * right_velocity - u0, p0, 2.0 * x[n] - centre
             else:
                 rp, up, pp, cp = rho[j + 1], u[j + 1], p[j + 1], 0.5 * (x[j + 1] + x[j + 2])
+            # slopes times the half width (the limiters are homogeneous of degree one)
             half = 0.5 * (x[j + 1] - x[j])
-            sr = half * limited_slope((r0 - rm) / (centre - cm), (rp - r0) / (cp - centre), limiter)
-            su = half * limited_slope((u0 - um) / (centre - cm), (up - u0) / (cp - centre), limiter)
+            back = half / (centre - cm)
+            ahead = half / (cp - centre)
+            sr = limited_slope((r0 - rm) * back, (rp - r0) * ahead, limiter)
+            su = limited_slope((u0 - um) * back, (up - u0) * ahead, limiter)
             if eos == IDEAL:
-                sp = half * limited_slope((p0 - pm) / (centre - cm), (pp - p0) / (cp - centre), limiter)
+                sp = limited_slope((p0 - pm) * back, (pp - p0) * ahead, limiter)
             if not (r0 - sr > 0.0 and r0 + sr > 0.0):
                 sr = 0.0
             if not (p0 - sp >= 0.0 and p0 + sp >= 0.0):
@@ -132,9 +137,13 @@ def lagrangian_rates(x, mass, u, en, nu, order, limiter, eos, solver, gamma, csq
         else:
             wr[2, j] = csq * (r0 - sr)
             wl[2, j + 1] = csq * (r0 + sr)
-    for f in range(1, n):
-        pstar[f], ustar[f] = star_state(eos, solver, gamma, csq, wl[0, f], wl[1, f], wl[2, f],
-                                        wr[0, f], wr[1, f], wr[2, f])
+    if eos == IDEAL and solver == HLLC:  # a vectorised loop
+        hllc_stars(wl[0, 1:n], wl[1, 1:n], wl[2, 1:n], wr[0, 1:n], wr[1, 1:n], wr[2, 1:n], gamma,
+                   pstar[1:n], ustar[1:n])
+    else:
+        for f in range(1, n):  # the previous star pressure starts the exact solvers' iteration
+            pstar[f], ustar[f] = star_state(eos, solver, gamma, csq, wl[0, f], wl[1, f], wl[2, f],
+                                            wr[0, f], wr[1, f], wr[2, f], pstar[f])
     ustar[0] = left_velocity
     pstar[0] = wall_pressure(eos, solver, gamma, csq, wr[0, 0], wr[1, 0], wr[2, 0], left_velocity, -1)
     ustar[n] = right_velocity
@@ -144,7 +153,7 @@ def lagrangian_rates(x, mass, u, en, nu, order, limiter, eos, solver, gamma, csq
     for j in range(n):
         a_l = area[j]
         a_r = area[j + 1]
-        du_dt[j] = -(a_r * (pstar[j + 1] - p[j]) - a_l * (pstar[j] - p[j])) / mass[j]
+        du_dt[j] = -0.5 * (a_l + a_r) * (pstar[j + 1] - pstar[j]) / mass[j]
         de_dt[j] = -(a_r * pstar[j + 1] * ustar[j + 1] - a_l * pstar[j] * ustar[j]) / mass[j]
         p_max = max(p[j], max(pstar[j], pstar[j + 1]))
         speed = math.sqrt(g * p_max / rho[j]) + max(0.0, ustar[j] - ustar[j + 1])
@@ -154,7 +163,7 @@ def lagrangian_rates(x, mass, u, en, nu, order, limiter, eos, solver, gamma, csq
     return dt_limit, -1, 0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def lagrangian_update(x, u, en, ustar, du_dt, de_dt, dt, keep, x0, u0, e0):
     """q_new = keep q0 + (1 - keep)(q + dt dq/dt) for the faces x and the cells' u, E, in place."""
     for f in range(x.size):
