@@ -15,7 +15,7 @@ from sph1d.config import ConfigError
 from sph1d.stepper import FusedStepper, PlainStepper, make_stepper
 
 FIELDS = ("r", "u", "e", "rho", "p", "c", "h")
-RATES = ("du", "de", "drift", "vsig")
+RATES = ("drho", "du", "de", "drift", "vsig", "compression")
 
 PISTON_SPHERE = [
     "geometry.r_min=1.0", "geometry.r_max=2.0", "boundaries.left=wall", "boundaries.right=piston",
@@ -25,11 +25,16 @@ CASES = [
     ("blast", 0, 300, []),
     ("sod", 0, 200, ["sph.kernel=quintic", "time.integrator=euler"]),
     ("sod", 0, 200, ["sph.kernel=wendland_c2", "particles.spacing=equal-mass"]),
-    ("sod", 1, 200, []),
+    ("sod", 1, 200, ["sph.formulation=paper"]),
     ("sod", 1, 200, ["sph.formulation=omang", "sph.kernel=quintic", "sph.xsph=0.5"]),
-    ("sod", 2, 200, ["sph.axis_factor=2.0"]),
+    ("sod", 2, 200, ["sph.formulation=paper", "sph.axis_factor=2.0"]),
     ("sod", 2, 200, ["sph.formulation=omang", "time.integrator=euler"]),
+    ("sedov", 2, 300, []),
+    ("noh", 2, 200, []),
+    ("guderley", 2, 200, []),
+    ("homothermal", 1, 200, []),
     ("custom", 2, 100, PISTON_SPHERE),
+    ("custom", 2, 100, [*PISTON_SPHERE, "sph.formulation=paper"]),
     ("custom", 0, 100, ["boundaries.left=piston", "boundaries.left_velocity=0.5", "boundaries.right=free"]),
     ("custom", 1, 100, ["eos.kind=isothermal", "initial.regions=[{r_max=0.5, density=2.0}, {r_max=1.0, density=1.0}]"]),
 ]
@@ -81,7 +86,7 @@ def test_a_whole_run_is_the_same_on_both_paths():
 
 
 @pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two threads")
-@pytest.mark.parametrize("problem,nu,overrides", [("blast", 0, []), ("sod", 2, []), ("custom", 2, PISTON_SPHERE)])
+@pytest.mark.parametrize("problem,nu,overrides", [("blast", 0, []), ("sod", 2, ["sph.formulation=paper"]), ("custom", 2, PISTON_SPHERE)])
 def test_threaded_step_equals_the_serial_one(problem, nu, overrides):
     """Blocks of 512 particles: 3000 particles are six blocks on two threads."""
     config, _, serial, one = _pair(problem, nu, 3000, overrides)

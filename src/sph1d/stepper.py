@@ -102,13 +102,15 @@ class FusedStepper:
         self.vector = bool(vector)
         self._function = fused.fused_step_parallel if self.threads > 1 else fused.fused_step
         self._S = [np.zeros((fused.NS, n)), np.zeros((fused.NS, n))]
+        self._rows = [tuple(S) for S in self._S]  # fixed row views: a state's arrays are these
         self._Q = [np.zeros((fused.NQ, n)), np.zeros((fused.NQ, n))]
         self._H = np.zeros((2, n))
-        self._T = np.zeros((2, n))
-        self._dtb = np.zeros((4, n // fused.BLOCK + 1))
-        self._ib = np.zeros((2, n // fused.BLOCK + 1), dtype=np.int64)
+        self._T = np.zeros((3, n))
+        self._zeros = np.zeros(n)  # drho: zero under summation density
+        self._dtb = np.zeros((5, n // fused.BLOCK + 1))
+        self._ib = np.zeros((3, n // fused.BLOCK + 1), dtype=np.int64)
         self._flags = np.zeros(n // fused.BLOCK + 1, dtype=np.int64)
-        self._out = np.zeros(8)
+        self._out = np.zeros(14)
         self._SP = np.zeros((n // fused.BLOCK + 1, 2, 2 * fused.SPAN_OFFSETS + 1), dtype=np.int64)
         self._allocate(n, 64)
         self._current = -1
@@ -123,21 +125,21 @@ class FusedStepper:
     # -- buffers -----------------------------------------------------------------------
 
     def _views(self, k: int, t: float, power=(0.0, 0.0)):
-        S, Q = self._S[k], self._Q[k]
-        state = ParticleState(t, *S)
-        rates = Rates(Q[fused.QRHO], Q[fused.QU], Q[fused.QE], Q[fused.QX], Q[fused.QV], power[0], power[1])
+        Q = self._Q[k]
+        state = ParticleState(t, *self._rows[k])
+        rates = Rates(self._zeros, Q[fused.QU], Q[fused.QE], Q[fused.QX], Q[fused.QV], Q[fused.QRHO], power[0], power[1])
         return state, rates
 
     def _owned(self, state, rates) -> int:
         """The buffer that holds ``state`` (copying it into buffer 0 if it is not one of ours)."""
         for k in (0, 1):
-            if state.r is self._S[k][fused.SR] or (state.r.base is self._S[k] and np.shares_memory(state.r, self._S[k][fused.SR])):
+            if state.r is self._rows[k][fused.SR]:
                 return k
         S, Q = self._S[0], self._Q[0]
         for row, name in enumerate(("r", "u", "e", "rho", "p", "c", "m", "h")):
             S[row] = getattr(state, name)
         self._S[1][fused.SM] = state.m  # constant: the steps do not copy it
-        for row, name in ((fused.QRHO, "drho"), (fused.QU, "du"), (fused.QE, "de"), (fused.QX, "drift"), (fused.QV, "vsig")):
+        for row, name in ((fused.QRHO, "compression"), (fused.QU, "du"), (fused.QE, "de"), (fused.QX, "drift"), (fused.QV, "vsig")):
             Q[row] = getattr(rates, name)
         self._limit = None
         return 0
@@ -146,10 +148,11 @@ class FusedStepper:
 
     def time_step(self, state, rates, courant, force_factor) -> StepLimit:
         if self._limit is not None and self._limit[0] is state.r:
-            sig, i_sig, acc, i_acc = self._limit[1]
+            limits = self._limit[1]
         else:
-            sig, i_sig, acc, i_acc = fused.step_limits(state.h, rates.vsig, rates.du, courant, force_factor)
-        return _limit(sig, i_sig, acc, i_acc)
+            k = self._owned(state, rates)
+            limits = fused.step_limits(self._S[k], self._Q[k], self._T, courant, force_factor)
+        return _limit(limits)
 
     def step(self, state, rates, dt):
         scheme = self.scheme
@@ -180,7 +183,7 @@ class FusedStepper:
             )
         out = self._out
         new_state, new_rates = self._views(new, t, (float(out[4]), float(out[5])))
-        self._limit = (new_state.r, (float(out[0]), int(out[1]), float(out[2]), int(out[3])))
+        self._limit = (new_state.r, out[8:14].copy())
         if self.integrator == fused.LEAPFROG:
             half = 0.5 * dt
             work = (half * (rates.power_left + new_rates.power_left), half * (rates.power_right + new_rates.power_right))
@@ -195,13 +198,15 @@ class FusedStepper:
         return self
 
 
-def _limit(sig, i_sig, acc, i_acc) -> StepLimit:
-    """The StepLimit of SPHScheme.time_step from the two compiled minima."""
+LIMITS = ("signal speed", "acceleration", "compression")  # the order of SPHScheme.time_step
+
+
+def _limit(limits) -> StepLimit:
+    """The StepLimit of SPHScheme.time_step from the compiled minima [(dt, particle) per criterion]."""
     best = StepLimit(math.inf, "none", -1)
-    if sig < best.dt:
-        best = StepLimit(sig, "signal speed", i_sig)
-    if acc < best.dt:
-        best = StepLimit(acc, "acceleration", i_acc)
+    for k, name in enumerate(LIMITS):
+        if limits[2 * k] < best.dt:
+            best = StepLimit(float(limits[2 * k]), name, int(limits[2 * k + 1]))
     return best
 
 

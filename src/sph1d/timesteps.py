@@ -96,7 +96,7 @@ class BlockStepper:
         """Take a synchronised state and its rates."""
         for row, name in enumerate(("r", "u", "e", "rho", "p", "c", "m", "h")):
             self.S[row] = getattr(state, name)
-        for row, name in ((fused.QRHO, "drho"), (fused.QU, "du"), (fused.QE, "de"), (fused.QX, "drift"), (fused.QV, "vsig")):
+        for row, name in ((fused.QRHO, "compression"), (fused.QU, "du"), (fused.QE, "de"), (fused.QX, "drift"), (fused.QV, "vsig")):
             self.Q[row] = getattr(rates, name)
         self.Q[fused.QPL] = 0.0
         self.Q[fused.QPR] = 0.0
@@ -108,7 +108,7 @@ class BlockStepper:
 
     def rates(self) -> Rates:
         Q = self.Q
-        return Rates(Q[fused.QRHO], Q[fused.QU], Q[fused.QE], Q[fused.QX], Q[fused.QV],
+        return Rates(np.zeros(self.n), Q[fused.QU], Q[fused.QE], Q[fused.QX], Q[fused.QV], Q[fused.QRHO],
                      float(Q[fused.QPL].sum()), float(Q[fused.QPR].sum()))
 
     def current_state(self, t: float) -> ParticleState:

@@ -42,11 +42,10 @@ import math
 import numpy as np
 from numba import njit
 
-from sph1d.eos import eos_fill
 from sph1d.sph.ghosts import MIRROR
 from sph1d.sph.step import (
-    NOT_FINITE, NOT_ORDERED, NOT_POSITIVE, NEGATIVE_ENERGY, QE, QPL, QPR, QU, QV, QX, SC, SE, SH, SM, SP, SR,
-    SRHO, SU, XH, XR, _block_density, _block_rates, _fill_fields, _fill_geometry, _fill_ghosts, _spans,
+    NOT_FINITE, NOT_ORDERED, NOT_POSITIVE, NEGATIVE_ENERGY, QE, QPL, QPR, QRHO, QU, QV, QX, SC, SE, SH, SM, SP, SR,
+    SRHO, SU, XH, XR, _block_density, _block_rates, _eos, _fill_fields, _fill_geometry, _fill_ghosts, _spans,
     _wall_needed, _wall_reach,
 )
 
@@ -82,6 +81,15 @@ def level_for(dt, delta):
         level += 1
         step = 0.5 * step
     return level
+
+
+@njit(cache=True, error_model="numpy")
+def _dt_want(S, Q, i, courant, force_factor):
+    """The step particle i asks for: the smallest limit of SPHScheme.time_step (nan -> inf)."""
+    sig = courant * S[SH, i] / Q[QV, i]
+    acc = force_factor * math.sqrt(S[SH, i] / abs(Q[QU, i]))
+    comp = courant * S[SRHO, i] / abs(Q[QRHO, i])
+    return min(min(sig if sig == sig else np.inf, acc if acc == acc else np.inf), comp if comp == comp else np.inf)
 
 
 @njit(cache=True, error_model="numpy")
@@ -266,11 +274,12 @@ def block_substep(
                     before = first_gap if i == 0 else r[i] - r[i - 1]
                     after = last_gap if i == n - 1 else r[i + 1] - r[i]
                     E[SH, i] = hf2 * before * after / (before + after)
-        if left_centre and r[0] < 0.0 and marks[0] == 1:
-            for i in range(CHUNK):
-                if i < n and r[i] < 0.0:
+        if left_centre and r[0] < 0.0 and marks[0] == 1:  # SPHScheme.through_centre, as the leapfrog does
+            for i in range(min(CHUNK, n)):
+                if r[i] < 0.0:
                     r[i] = -r[i]
                     E[SU, i] = -E[SU, i]
+                    H[0, i] = -H[0, i]
         # ghosts, from the chunks at the ends (if they are in the rings)
         n_left = 0
         n_right = 0
@@ -326,7 +335,7 @@ def block_substep(
             spans = np.empty((2, 2 * k_max + 1), dtype=np.int64)
             _spans(X, reach, lo + n_left, hi + n_left, k_max, nx, spans)
             _block_density(X, E, spans, nx, n_left, n, lo, hi, k_max, nu, kind, formulation, axis_factor, vector)
-            eos_fill(eos_code, eos_params, E[SRHO, lo:hi], E[SE, lo:hi], E[SP, lo:hi], E[SC, lo:hi])
+            _eos(eos_code, eos_params, uses_energy, E, lo, hi)
             _fill_fields(X, E, n_left, lo, hi)
     if n_left or n_right:
         _fill_ghosts(X, E, nu, n, n_left, n_right, left_kind, x_left, u_left, right_kind, x_right, u_right)
@@ -360,11 +369,9 @@ def block_substep(
             S[SH, i] = E[SH, i]
             for row in range(QN.shape[0]):
                 Q[row, i] = QN[row, i]
-        eos_fill(eos_code, eos_params, S[SRHO, lo:hi], S[SE, lo:hi], S[SP, lo:hi], S[SC, lo:hi])
+        _eos(eos_code, eos_params, uses_energy, S, lo, hi)
         for i in range(lo, hi):
-            sig = courant * S[SH, i] / Q[QV, i]
-            acc = force_factor * math.sqrt(S[SH, i] / abs(Q[QU, i]))
-            want = min(sig if sig == sig else np.inf, acc if acc == acc else np.inf)
+            want = _dt_want(S, Q, i, courant, force_factor)
             if want < dt_want:
                 dt_want = want
                 at = i
@@ -454,9 +461,7 @@ def start_levels(tau, dtick, delta, S, Q, H, D, C, levels, courant, force_factor
         lo, hi = _chunk_range(c, n)
         dt_want = np.inf
         for i in range(lo, hi):
-            sig = courant * S[SH, i] / Q[QV, i]
-            acc = force_factor * math.sqrt(S[SH, i] / abs(Q[QU, i]))
-            dt_want = min(dt_want, min(sig if sig == sig else np.inf, acc if acc == acc else np.inf))
+            dt_want = min(dt_want, _dt_want(S, Q, i, courant, force_factor))
         levels[c] = level_for(dt_want, delta)
     changed = True
     while changed:

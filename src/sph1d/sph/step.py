@@ -80,7 +80,7 @@ NX = 11
 SR, SU, SE, SRHO, SP, SC, SM, SH = range(8)
 NS = 8
 # rows of the rates array Q
-QRHO, QU, QE, QX, QV, QPL, QPR = range(7)
+QRHO, QU, QE, QX, QV, QPL, QPR = range(7)  # QRHO: the compression, SPH drho/dt (eq. 2)
 NQ = 7
 # rows of the per-block integers
 BK, BG = range(2)  # offsets a block needs; largest reach in a block of X
@@ -139,33 +139,27 @@ def shape_pair(kind, q):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def pair_terms(ri, rj, hi, hj, ui, uj, wi, wj, ci, cj, rhoi, rhoj, ai, aj, rnu_j, mu_j, mj, axis_i,
+def pair_terms(ri, rj, hi, hj, ui, uj, wi, wj, ci, cj, rhoi, rhoj, ai, aj, rnu_j, mu_j, mj, axis_i, same,
                nu, kind, alpha, beta, eta, v_i):
     """The terms of neighbour j in the rates of particle i: one pair of compute_rates.
 
     Arguments are the fields of i and j (w = r^nu u, a = p / rho^2,
-    mu = m / r^nu); ``axis_i``: i uses the averaged kernel.  Returns
-    (near, t_rho, t_u, t_e, t_x, v): near is False if the pair does not
-    interact (the caller drops the terms), t_x the XSPH term before the
-    factor eps (the caller drops the self term), v the signal speed of i
-    updated with this pair.  The physics and the order of every operation
-    are those of :func:`sph1d.sph.rates.compute_rates`.  Scalars only, and
-    inlined, so that the offset-major loop becomes SIMD code.
+    mu = m / r^nu); ``axis_i``: i uses the averaged kernel; ``same``: j is i
+    (the self pair of a near-axis shell).  Returns (near, t_rho, t_u, t_e,
+    t_x, v): near is False if the pair does not interact (the caller drops
+    the terms), t_x the XSPH term before the factor eps (the caller drops
+    the self term), v the signal speed of i updated with this pair.  The
+    physics and the order of every operation are those of
+    :func:`sph1d.sph.rates.compute_rates`.  Scalars only, and inlined, so
+    that the offset-major loop becomes SIMD code.
     """
     d = ri - rj
     hij = 0.5 * (hi + hj)
     near = not (abs(d) >= 2.0 * hij)
     dw = wi - wj
-    # -- viscosity (Kuropatenko, the paper's form) and signal speed
     cij = 0.5 * (ci + cj)
-    rbar = 0.5 * (ri + rj)
-    mu_ij = hij * dw * d / (pow_nu(rbar, nu) * (d * d + eta * eta * hij * hij))
     rhoij = 0.5 * (rhoi + rhoj)
-    approaching = dw * d < 0.0
-    visc = (-alpha * cij * mu_ij + beta * mu_ij * mu_ij) / rhoij if approaching else 0.0
     v = v_i
-    if near and approaching:
-        v = max(v, ci * (1.0 + 1.2 * alpha) - 1.2 * beta * mu_ij)
     if near:
         v = max(v, abs(ui - uj))
     q = abs(d) / hij
@@ -174,11 +168,25 @@ def pair_terms(ri, rj, hi, hj, ui, uj, wi, wj, ci, cj, rhoi, rhoj, ai, aj, rnu_j
         # -- the averaged kernel near the axis (Omang, Borve & Trulsen 2006)
         kval, k_i, k_j = axis_kernel(nu, kind, ri, rj, hij)
         div = ui * k_i + uj * k_j
+        visc = 0.0
+        if div > 0.0:  # the pair's mutual density grows: compression
+            if same:  # the shell closing on itself: its far side at -r moves at -u
+                mu_ij = -abs(hij * 4.0 * ui * ri / (4.0 * ri * ri + eta * eta * hij * hij))
+            else:
+                mu_ij = -abs(hij * dw * d / pow_nu(0.5 * (ri + rj), nu) / (d * d + eta * eta * hij * hij))
+            visc = (-alpha * cij * mu_ij + beta * mu_ij * mu_ij) / rhoij
+            if near:
+                v = max(v, ci * (1.0 + 1.2 * alpha) - 1.2 * beta * mu_ij)
         t_rho = mj * div
         t_u = -mj * (ai + aj + visc) * k_i
         t_e = mj * (ai + 0.5 * visc) * div
     else:
-        # -- the classical pair with linear masses (the paper's eqs. 2-4)
+        # -- the classical pair with linear masses (the paper's eqs. 2-4), Kuropatenko viscosity
+        mu_ij = hij * dw * d / (pow_nu(0.5 * (ri + rj), nu) * (d * d + eta * eta * hij * hij))
+        approaching = dw * d < 0.0
+        visc = (-alpha * cij * mu_ij + beta * mu_ij * mu_ij) / rhoij if approaching else 0.0
+        if near and approaching:
+            v = max(v, ci * (1.0 + 1.2 * alpha) - 1.2 * beta * mu_ij)
         g = _SIGMA[kind, 0] * df / (hij * hij)
         dwdr = g if d >= 0.0 else -g
         flux = dw / rnu_j
@@ -195,7 +203,7 @@ def pair_of(X, i, j, axis_i, nu, kind, alpha, beta, eta, v_i):
     """:func:`pair_terms` for particles i and j of the packed array X."""
     return pair_terms(
         X[XR, i], X[XR, j], X[XH, i], X[XH, j], X[XU, i], X[XU, j], X[XW, i], X[XW, j], X[XC, i], X[XC, j],
-        X[XRHO, i], X[XRHO, j], X[XA, i], X[XA, j], X[XRNU, j], X[XMU, j], X[XM, j], axis_i,
+        X[XRHO, i], X[XRHO, j], X[XA, i], X[XA, j], X[XRNU, j], X[XMU, j], X[XM, j], axis_i, j == i,
         nu, kind, alpha, beta, eta, v_i,
     )
 
@@ -217,7 +225,7 @@ def _classical_offset(X, Q, first, lo, hi, k, nu, kind, alpha, beta, eta, xsph_o
         near, t_rho, t_u, t_e, t_x, v = pair_terms(
             X[XR, i], X[XR, j], X[XH, i], X[XH, j], X[XU, i], X[XU, j], X[XW, i], X[XW, j], X[XC, i], X[XC, j],
             X[XRHO, i], X[XRHO, j], X[XA, i], X[XA, j], 1.0 if planar else X[XRNU, j], X[XMU, j], X[XM, j], False,
-            0 if planar else nu, kind, alpha, beta, eta, Q[QV, o],
+            False, 0 if planar else nu, kind, alpha, beta, eta, Q[QV, o],
         )
         Q[QRHO, o] += t_rho if near else 0.0
         Q[QU, o] += t_u if near else 0.0
@@ -615,7 +623,6 @@ def _block_rates(X, Q, spans, nx, n_left, n, a, b, k_max, nu, kind, formulation,
                 _rates_row(X, Q, nx, first, last, i, k_max, axis_i, nu, kind, alpha, beta, eta, xsph_on)
     for o in range(a, b):
         Q[QX, o] = xsph * Q[QX, o]
-        Q[QRHO, o] = 0.0  # summation: rho is a function of the positions
         Q[QPL, o] = 0.0
         Q[QPR, o] = 0.0
     if not uses_energy:
@@ -653,15 +660,10 @@ def _block_finish(integrator, dt, S1, Q1, H, T, eos_code, eos_params, uses_energ
         for i in range(lo, hi):
             S1[SU, i] = H[0, i] + half * Q1[QU, i]
             S1[SE, i] = H[1, i] + half * Q1[QE, i]
-        eos_fill(eos_code, eos_params, S1[SRHO, lo:hi], S1[SE, lo:hi], S1[SP, lo:hi], S1[SC, lo:hi])
-    # the limits of SPHScheme.time_step: courant h / vsig and force_factor sqrt(h / |du|), nan -> inf
-    for i in range(lo, hi):  # (two loops: each is SIMD code, one would not be)
-        sig = courant * S1[SH, i] / Q1[QV, i]
-        T[0, i] = sig if sig == sig else np.inf
-    for i in range(lo, hi):
-        acc = force_factor * math.sqrt(S1[SH, i] / abs(Q1[QU, i]))
-        T[1, i] = acc if acc == acc else np.inf
-    for row in range(2):
+        _eos(eos_code, eos_params, uses_energy, S1, lo, hi)
+    # the limits of SPHScheme.time_step, nan -> inf
+    _limits(S1, Q1, T, courant, force_factor, lo, hi)
+    for row in range(3):
         best = _minimum(T[row], lo, hi)
         at = lo
         while at < hi - 1 and not (T[row, at] == best):
@@ -683,6 +685,32 @@ def _block_finish(integrator, dt, S1, Q1, H, T, eos_code, eos_params, uses_energ
         unordered |= not (S1[SR, i + 1] - S1[SR, i] > 0.0)
     flags[blk] = (NOT_FINITE * not_finite + NOT_POSITIVE * not_positive
                   + NEGATIVE_ENERGY * (negative and uses_energy) + NOT_ORDERED * unordered)
+
+
+@njit(cache=True, error_model="numpy")
+def _eos(eos_code, eos_params, uses_energy, S, lo, hi):
+    """P and c of particles lo..hi-1 (SPHScheme.refresh: E = P / rho = c^2 where P does not depend on E)."""
+    eos_fill(eos_code, eos_params, S[SRHO, lo:hi], S[SE, lo:hi], S[SP, lo:hi], S[SC, lo:hi])
+    if not uses_energy:
+        for i in range(lo, hi):
+            S[SE, i] = S[SC, i] * S[SC, i]
+
+
+@njit(cache=True, error_model="numpy")
+def _limits(S, Q, T, courant, force_factor, lo, hi):
+    """T[0..2, i]: the signal-speed, acceleration and compression limits of SPHScheme.time_step (nan -> inf).
+
+    (Separate loops: each is SIMD code, one would not be.)
+    """
+    for i in range(lo, hi):
+        sig = courant * S[SH, i] / Q[QV, i]
+        T[0, i] = sig if sig == sig else np.inf
+    for i in range(lo, hi):
+        acc = force_factor * math.sqrt(S[SH, i] / abs(Q[QU, i]))
+        T[1, i] = acc if acc == acc else np.inf
+    for i in range(lo, hi):
+        comp = courant * S[SRHO, i] / abs(Q[QRHO, i])
+        T[2, i] = comp if comp == comp else np.inf
 
 
 @njit(cache=True, error_model="numpy")
@@ -725,11 +753,13 @@ def _fused_step(integrator, dt, S0, Q0, S1, Q1, H, T, X, reach, kb, spans_buf, d
     for blk in prange(nb):
         _kick_drift(integrator, dt, S0, Q0, S1, H, blk * BLOCK, min(n, (blk + 1) * BLOCK))
     r = S1[SR]
-    if left_centre and r[0] < 0.0:
+    if left_centre and r[0] < 0.0:  # SPHScheme.through_centre: the shell at -r is the shell at r
         for i in range(n):
             if r[i] < 0.0:
                 r[i] = -r[i]
                 S1[SU, i] = -S1[SU, i]
+                if integrator == LEAPFROG:
+                    H[0, i] = -H[0, i]
     # 2. smoothing length, ghosts, reach
     first_gap = 2.0 * (r[0] - x_left) if left_kind == MIRROR else r[1] - r[0]
     last_gap = 2.0 * (x_right - r[n - 1]) if right_kind == MIRROR else r[n - 1] - r[n - 2]
@@ -783,7 +813,7 @@ def _fused_step(integrator, dt, S0, Q0, S1, Q1, H, T, X, reach, kb, spans_buf, d
         hi = min(n, (blk + 1) * BLOCK)
         spans = _block_spans(spans_buf, blk, X, reach, n_left + lo, n_left + hi, kb[BK, blk], nx)
         _block_density(X, S1, spans, nx, n_left, n, lo, hi, kb[BK, blk], nu, kind, formulation, axis_factor, vector)
-        eos_fill(eos_code, eos_params, S1[SRHO, lo:hi], S1[SE, lo:hi], S1[SP, lo:hi], S1[SC, lo:hi])
+        _eos(eos_code, eos_params, uses_energy, S1, lo, hi)
         _fill_fields(X, S1, n_left, lo, hi)
     _fill_ghosts(X, S1, nu, n, n_left, n_right, left_kind, x_left, u_left, right_kind, x_right, u_right)
     # 4. rates
@@ -796,34 +826,29 @@ def _fused_step(integrator, dt, S0, Q0, S1, Q1, H, T, X, reach, kb, spans_buf, d
             spans = _block_spans(spans_buf, blk, X, reach, n_left + lo, n_left + hi, kb[BK, blk], nx)
         pl, pr = _block_rates(X, Q1, spans, nx, n_left, n, lo, hi, kb[BK, blk], nu, kind,
                               formulation, alpha, beta, eta, axis_factor, xsph, uses_energy, vector)
-        dtb[2, blk] = pl
-        dtb[3, blk] = pr
+        dtb[3, blk] = pl
+        dtb[4, blk] = pr
     # 5. closing kick, EOS, time step, checks
     for blk in prange(nb):
         _block_finish(integrator, dt, S1, Q1, H, T, eos_code, eos_params, uses_energy, courant, force_factor,
                       blk * BLOCK, min(n, (blk + 1) * BLOCK), dtb, ib, flags, blk)
-    best_sig = np.inf
-    best_acc = np.inf
-    i_sig = 0
-    i_acc = 0
     bad = 0
+    for row in range(3):
+        best = np.inf
+        at = 0
+        for blk in range(nb):
+            if dtb[row, blk] < best:
+                best = dtb[row, blk]
+                at = ib[row, blk]
+        out[8 + 2 * row] = best
+        out[9 + 2 * row] = at
     for blk in range(nb):
-        if dtb[0, blk] < best_sig:
-            best_sig = dtb[0, blk]
-            i_sig = ib[0, blk]
-        if dtb[1, blk] < best_acc:
-            best_acc = dtb[1, blk]
-            i_acc = ib[1, blk]
         bad |= flags[blk]
-    out[0] = best_sig
-    out[1] = i_sig
-    out[2] = best_acc
-    out[3] = i_acc
     power_left = 0.0
     power_right = 0.0
     for blk in range(nb):
-        power_left += dtb[2, blk]
-        power_right += dtb[3, blk]
+        power_left += dtb[3, blk]
+        power_right += dtb[4, blk]
     out[4] = power_left
     out[5] = power_right
     return SUSPECT if bad else OK
@@ -849,23 +874,16 @@ fused_step_parallel = _compiled(_fused_step, "fused_step_parallel", parallel=Tru
 
 
 @njit(cache=True, error_model="numpy")
-def step_limits(h, vsig, du, courant, force_factor):
-    """(dt by the signal speed, its particle, dt by the acceleration, its particle), as SPHScheme.time_step."""
-    best_sig = np.inf
-    best_acc = np.inf
-    i_sig = -1
-    i_acc = -1
-    for i in range(h.size):
-        sig = courant * h[i] / vsig[i]
-        acc = force_factor * math.sqrt(h[i] / abs(du[i]))
-        if math.isnan(sig):
-            sig = np.inf
-        if math.isnan(acc):
-            acc = np.inf
-        if sig < best_sig or i_sig < 0:
-            best_sig = sig
-            i_sig = i
-        if acc < best_acc or i_acc < 0:
-            best_acc = acc
-            i_acc = i
-    return best_sig, i_sig, best_acc, i_acc
+def step_limits(S, Q, T, courant, force_factor):
+    """The limits of SPHScheme.time_step: [(dt, particle) by signal speed, acceleration, compression]."""
+    n = S.shape[1]
+    _limits(S, Q, T, courant, force_factor, 0, n)
+    out = np.empty(6)
+    for row in range(3):
+        best = _minimum(T[row], 0, n)
+        at = 0
+        while at < n - 1 and not (T[row, at] == best):
+            at += 1
+        out[2 * row] = best
+        out[2 * row + 1] = at
+    return out
