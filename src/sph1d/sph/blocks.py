@@ -302,9 +302,12 @@ def block_substep(
             return WALL_TOO_CLOSE
         # the geometry of the rings in X, and the reach of every particle in them
         for c in range(nc):
+            lo, hi = _chunk_range(c, n)
             if 1 <= marks[c] <= 3:
-                lo, hi = _chunk_range(c, n)
                 _fill_geometry(X, E, n_left, nu, lo, hi)
+            elif marks[c] == 4:
+                for i in range(lo, hi):  # positions only: where the reach of the ring ends
+                    X[XR, n_left + i] = E[SR, i]
         if n_left or n_right:
             _fill_ghosts(X, E, nu, n, n_left, n_right, left_kind, x_left, u_left, right_kind, x_right, u_right)
         too_far = False
@@ -312,7 +315,7 @@ def block_substep(
         for c in range(nc):
             if 1 <= marks[c] <= 3:
                 lo, hi = _chunk_range(c, n)
-                rlo, rhi = _run_bounds(marks, c, n, n_left, nx)
+                rlo, rhi = _run_bounds(marks, c, n, n_left, nx, 4)
                 best, touched = _own_reach_within(X, reach, lo + n_left, hi + n_left, rlo, rhi, nx)
                 g = max(g, best)
                 too_far |= touched
@@ -330,7 +333,7 @@ def block_substep(
     for c in range(nc):
         if 1 <= marks[c] <= 2:
             lo, hi = _chunk_range(c, n)
-            rlo, rhi = _run_bounds(marks, c, n, n_left, nx)
+            rlo, rhi = _run_bounds(marks, c, n, n_left, nx, 3)
             k_max = _offsets_within(reach, lo + n_left, hi + n_left, g, rlo, rhi)
             spans = np.empty((2, 2 * k_max + 1), dtype=np.int64)
             _spans(X, reach, lo + n_left, hi + n_left, k_max, nx, spans)
@@ -350,7 +353,7 @@ def block_substep(
             continue
         lo, hi = _chunk_range(c, n)
         active += hi - lo
-        rlo, rhi = _run_bounds(marks, c, n, n_left, nx)
+        rlo, rhi = _run_bounds(marks, c, n, n_left, nx, 3)
         k_max = _offsets_within(reach, lo + n_left, hi + n_left, g, rlo, rhi)
         spans = np.empty((2, 2 * k_max + 1), dtype=np.int64)
         _spans(X, reach, lo + n_left, hi + n_left, k_max, nx, spans)
@@ -436,14 +439,14 @@ def block_substep(
 
 
 @njit(cache=True, error_model="numpy")
-def _run_bounds(marks, c, n, n_left, nx):
-    """Extended-index bounds of the run of chunks marked 1..3 (whose reach is known) around chunk c."""
+def _run_bounds(marks, c, n, n_left, nx, deepest):
+    """Extended-index bounds of the run of chunks marked 1..deepest around chunk c."""
     nc = marks.size
     a = c
-    while a > 0 and 1 <= marks[a - 1] <= 3:
+    while a > 0 and 1 <= marks[a - 1] <= deepest:
         a -= 1
     b = c
-    while b < nc - 1 and 1 <= marks[b + 1] <= 3:
+    while b < nc - 1 and 1 <= marks[b + 1] <= deepest:
         b += 1
     rlo = 0 if a == 0 else _chunk_range(a, n)[0] + n_left
     rhi = nx if b == nc - 1 else _chunk_range(b, n)[1] + n_left
