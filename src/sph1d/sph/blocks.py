@@ -51,8 +51,8 @@ from sph1d.sph.step import (
 
 CHUNK = 64  # particles per chunk
 LEVELS = 40  # a top step is 2**LEVELS ticks: the finest step is Delta / 2**40
-RATIO = 4  # largest ratio of the steps of neighbouring chunks
-SPREAD = 2  # the same in levels: log2(RATIO)
+RATIO = 2  # largest ratio of the steps of neighbouring chunks
+SPREAD = 1  # the same in levels: log2(RATIO)
 # rows of the per-chunk integers
 CT0, CT1, CTB, CLEV = range(4)  # step start, step end, drift base (ticks), level
 # rows of the per-particle scratch D
