@@ -11,7 +11,11 @@ The public API::
     comparison, profile, l1 = simulation.compare(result.final)   # exact or reference, L1(rho)
 """
 
+from sph1d import _cache
 from sph1d._version import __version__
+
+_cache.configure()  # before any compiled module: the numba cache of this version and these sources
+
 from sph1d.comparison import Comparison, Profile, comparison_for
 from sph1d.config import Config, ConfigError, apply_overrides, to_toml
 from sph1d.io import read_run

@@ -1,0 +1,92 @@
+"""Where numba keeps sph1d's compiled code, and why it is never stale.
+
+numba's on-disk cache checks only the time stamp and size of the file in
+which a function is defined.  Most of sph1d's compiled functions inline code
+from other modules (every pair loop inlines the kernels of
+:mod:`sph1d.kernels` and :mod:`sph1d.sph.axis`), so an edit or an upgrade
+that changed only such a module could be served from the cache as the old
+machine code.  sph1d therefore puts its cache in a directory named after its
+version and a hash of the contents of all its source files:
+
+    <base>/numba-<version>-<hash>/
+
+where <base> is ``$NUMBA_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/sph1d``
+(``~/.cache/sph1d``).  Any change to any source file, or a new version, is a
+new directory and compiles afresh once; directories unused for 30 days are
+removed.  numba's own keys (its version, the CPU and its features, the
+function's signature) still apply inside the directory.
+
+This module is imported by ``sph1d/__init__.py`` before any compiled module.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import time
+from pathlib import Path
+
+from sph1d._version import __version__
+
+PACKAGE = Path(__file__).resolve().parent
+KEEP_DAYS = 30
+
+
+def source_hash(package: Path = PACKAGE) -> str:
+    """Hash of the version and of every .py file of the package (relative path and contents)."""
+    digest = hashlib.blake2b(digest_size=8)
+    digest.update(__version__.encode())
+    for path in sorted(package.rglob("*.py")):
+        digest.update(str(path.relative_to(package)).encode())
+        digest.update(b"\0")
+        digest.update(path.read_bytes())
+        digest.update(b"\0")
+    return digest.hexdigest()
+
+
+def cache_base() -> Path:
+    """$NUMBA_CACHE_DIR, else $XDG_CACHE_HOME/sph1d, else ~/.cache/sph1d."""
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return Path(os.environ["NUMBA_CACHE_DIR"])
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    return (Path(xdg) if xdg else Path.home() / ".cache") / "sph1d"
+
+
+def cache_directory() -> Path:
+    """The cache directory of this version and these sources."""
+    return cache_base() / f"numba-{__version__}-{source_hash()}"
+
+
+def configure() -> Path | None:
+    """Point numba's cache at :func:`cache_directory` (before any compiled module is imported).
+
+    Returns the directory, or None if it cannot be created (then numba
+    falls back to its own locations, with its own staleness rules).
+    """
+    import numba
+
+    path = cache_directory()
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        os.utime(path)
+    except OSError:
+        return None
+    numba.config.CACHE_DIR = str(path)
+    _prune(path)
+    return path
+
+
+def _prune(current: Path) -> None:
+    """Remove sibling cache directories of sph1d unused for KEEP_DAYS days."""
+    cutoff = time.time() - KEEP_DAYS * 86400.0
+    try:
+        siblings = [p for p in current.parent.iterdir() if p.name.startswith("numba-") and p != current]
+    except OSError:
+        return
+    for path in siblings:
+        try:
+            if path.is_dir() and path.stat().st_mtime < cutoff:
+                shutil.rmtree(path, ignore_errors=True)
+        except OSError:
+            pass

@@ -1,0 +1,44 @@
+"""The numba cache directory is keyed by the version and by every source file."""
+
+import shutil
+
+import numba
+
+import sph1d
+from sph1d import _cache
+
+
+def test_numba_uses_the_directory_of_this_version_and_these_sources():
+    assert numba.config.CACHE_DIR == str(_cache.cache_directory())
+    assert f"numba-{sph1d.__version__}-{_cache.source_hash()}" in numba.config.CACHE_DIR
+
+
+def test_any_change_of_any_source_file_is_a_new_directory(tmp_path):
+    """kernels.py is inlined into every pair loop: an edit there must not reuse code compiled from rates.py."""
+    copy = tmp_path / "sph1d"
+    shutil.copytree(_cache.PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    before = _cache.source_hash(copy)
+    assert before == _cache.source_hash(_cache.PACKAGE)
+    kernels = copy / "kernels.py"
+    kernels.write_text(kernels.read_text().replace("return 0.25 * a * a * a - b * b * b", "return 0.25 * a * a * a - 1.0 * b * b * b"))
+    edited = _cache.source_hash(copy)
+    assert edited != before
+    (copy / "sph" / "new_module.py").write_text("X = 1\n")
+    assert _cache.source_hash(copy) not in (before, edited)
+
+
+def test_old_directories_are_pruned(tmp_path):
+    current = tmp_path / "numba-9.9-current"
+    old = tmp_path / "numba-0.0-old"
+    recent = tmp_path / "numba-0.0-recent"
+    other = tmp_path / "reference"  # not ours
+    for path in (current, old, recent, other):
+        path.mkdir()
+    long_ago = 1e9  # 2001
+    import os
+
+    os.utime(old, (long_ago, long_ago))
+    os.utime(other, (long_ago, long_ago))
+    _cache._prune(current)
+    assert current.exists() and recent.exists() and other.exists()
+    assert not old.exists()
