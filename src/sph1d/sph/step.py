@@ -65,7 +65,7 @@ from numba import njit, prange, uint64
 
 from sph1d.eos import eos_fill
 from sph1d.kernels import _SIGMA, w1
-from sph1d.sph.axis import axis_kernel
+from sph1d.sph.axis import _GL4_W, _GL4_X, _TINY, axis_kernel
 from sph1d.sph.ghosts import MIRROR, _mirror
 from sph1d.sph.rates import OMANG, near_axis
 
@@ -139,6 +139,73 @@ def shape_pair(kind, q):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _cubic(q):
+    """The cubic spline's shape f(q) and f'(q) (any dimension) without a branch on q (see shape_pair)."""
+    a = max(2.0 - q, 0.0)
+    b = max(1.0 - q, 0.0)
+    return 0.25 * a * a * a - b * b * b, -0.75 * a * a + 3.0 * b * b
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def shell_cubic(r, rp, h):
+    """:func:`sph1d.sph.axis.shell_kernel` for the cubic spline, without branches.
+
+    The same operations in the same order (4-point Gauss-Legendre on both
+    pieces of the spline, the r -> 0 limit, zero beyond the support), each
+    case computed and the right one selected, so that it is equal to
+    shell_kernel(0, r, rp, h) bit for bit and the offset-major loops of the
+    sphere's averaged-kernel pairs become SIMD code.
+    """
+    d = abs(r - rp)
+    four_pi = 4.0 * math.pi
+    sigma3 = _SIGMA[0, 2]
+    h3 = h * (h * h)  # h**3 and h**4 as numba's integer power computes them
+    h4 = (h * h) * (h * h)
+    tiny_r = r < _TINY * h
+    tiny = tiny_r or rp < _TINY * h
+    # the limit r -> 0 (or r' -> 0): the shell collapses to a point at distance r' (or r)
+    far = rp if tiny_r else r
+    f_far, df_far = _cubic(far / h)
+    value_t = four_pi * (sigma3 * f_far / h3)
+    slope_t = four_pi * (sigma3 * df_far / h4)
+    # the general case: integral over s of s W_3D(s) from |r - r'| to r + r' (or 2h)
+    a = d / h
+    b = min((r + rp) / h, 2.0)
+    total = 0.0
+    for piece in range(2):
+        q0 = 0.0 if piece == 0 else 1.0
+        q1 = 1.0 if piece == 0 else 2.0
+        lo = max(a, q0)
+        hi = min(b, q1)
+        half = 0.5 * (hi - lo)
+        mid = 0.5 * (hi + lo)
+        for k in range(4):
+            q = mid + half * _GL4_X[k]
+            term = half * _GL4_W[k] * q * _cubic(q)[0]
+            total += term if hi > lo else 0.0
+    integral = sigma3 * total / h
+    rr2 = 2.0 * r * rp
+    value = integral / rr2
+    outer = (r + rp) * (sigma3 * _cubic((r + rp) / h)[0] / h3)
+    inner = sigma3 * _cubic(d / h)[0] / h3
+    k_r = (outer - (r - rp) * inner) / rr2 - value / r
+    k_rp = (outer - (rp - r) * inner) / rr2 - value / rp
+    out = d >= 2.0 * h
+    value = 0.0 if out else (value_t if tiny else four_pi * value)
+    k_r = 0.0 if out else ((0.0 if tiny_r else slope_t) if tiny else four_pi * k_r)
+    k_rp = 0.0 if out else ((slope_t if tiny_r else 0.0) if tiny else four_pi * k_rp)
+    return value, k_r, k_rp
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def averaged_kernel(nu, kind, r, rp, h):
+    """:func:`sph1d.sph.axis.axis_kernel`, through :func:`shell_cubic` for the sphere's cubic spline."""
+    if nu == 2 and kind == 0:
+        return shell_cubic(r, rp, h)
+    return axis_kernel(nu, kind, r, rp, h)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def pair_terms(ri, rj, hi, hj, ui, uj, wi, wj, ci, cj, rhoi, rhoj, ai, aj, rnu_j, mu_j, mj, axis_i, same,
                nu, kind, alpha, beta, eta, v_i):
     """The terms of neighbour j in the rates of particle i: one pair of compute_rates.
@@ -166,7 +233,7 @@ def pair_terms(ri, rj, hi, hj, ui, uj, wi, wj, ci, cj, rhoi, rhoj, ai, aj, rnu_j
     f, df = shape_pair(kind, q)
     if axis_i:
         # -- the averaged kernel near the axis (Omang, Borve & Trulsen 2006)
-        kval, k_i, k_j = axis_kernel(nu, kind, ri, rj, hij)
+        kval, k_i, k_j = averaged_kernel(nu, kind, ri, rj, hij)
         div = ui * k_i + uj * k_j
         visc = 0.0
         if div > 0.0:  # the pair's mutual density grows: compression
@@ -262,6 +329,74 @@ def _classical_block(X, Q, spans, first, a, b, k_max, nu, kind, alpha, beta, eta
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _averaged_offset(X, Q, first, lo, hi, k, alpha, beta, eta, xsph_on, same):
+    """Like :func:`_classical_offset` for the sphere's averaged-kernel pairs (cubic spline).
+
+    ``same`` (a literal): k = 0, the self pair of each shell.
+    """
+    i0 = uint64(lo)
+    j0 = uint64(lo + k)
+    o0 = uint64(lo - first)
+    for t in range(uint64(hi - lo)):
+        i = i0 + t
+        j = j0 + t
+        o = o0 + t
+        near, t_rho, t_u, t_e, t_x, v = pair_terms(
+            X[XR, i], X[XR, j], X[XH, i], X[XH, j], X[XU, i], X[XU, j], X[XW, i], X[XW, j], X[XC, i], X[XC, j],
+            X[XRHO, i], X[XRHO, j], X[XA, i], X[XA, j], X[XRNU, j], X[XMU, j], X[XM, j], True, same,
+            2, 0, alpha, beta, eta, Q[QV, o],
+        )
+        Q[QRHO, o] += t_rho if near else 0.0
+        Q[QU, o] += t_u if near else 0.0
+        Q[QE, o] += t_e if near else 0.0
+        if xsph_on and not same:
+            Q[QX, o] += t_x if near else 0.0
+        Q[QV, o] = v
+
+
+@njit(cache=True, error_model="numpy")
+def _averaged_block(X, Q, spans, first, a, b, k_max, alpha, beta, eta, xsph_on):
+    """Rates of the real particles a..b-1 with the sphere's averaged kernel (cubic), offset-major."""
+    for i in range(a, b):
+        o = i - first
+        Q[QRHO, o] = 0.0
+        Q[QU, o] = 0.0
+        Q[QE, o] = 0.0
+        Q[QX, o] = 0.0
+        Q[QV, o] = X[XC, i] * (1.0 + 1.2 * alpha)
+    for k in range(-k_max, k_max + 1):
+        lo = spans[0, k + k_max]
+        hi = spans[1, k + k_max]
+        if hi <= lo:
+            continue
+        if k == 0:
+            _averaged_offset(X, Q, first, lo, hi, k, alpha, beta, eta, xsph_on, True)
+        else:
+            _averaged_offset(X, Q, first, lo, hi, k, alpha, beta, eta, xsph_on, False)
+
+
+@njit(cache=True, error_model="numpy")
+def _averaged_density_block(X, rho, spans, first, a, b, k_max):
+    """rho_i = sum_j m_j K(r_i, r_j; h_ij) with the sphere's averaged kernel (cubic), offset-major."""
+    for i in range(a, b):
+        rho[i - first] = 0.0
+    for k in range(-k_max, k_max + 1):
+        lo = spans[0, k + k_max]
+        hi = spans[1, k + k_max]
+        i0 = uint64(lo)
+        j0 = uint64(lo + k)
+        o0 = uint64(lo - first)
+        for t in range(uint64(max(hi - lo, 0))):
+            i = i0 + t
+            j = j0 + t
+            o = o0 + t
+            d = X[XR, i] - X[XR, j]
+            hij = 0.5 * (X[XH, i] + X[XH, j])
+            term = X[XM, j] * shell_cubic(X[XR, i], X[XR, j], hij)[0]
+            rho[o] += term if not (abs(d) >= 2.0 * hij) else 0.0
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _near(X, i, j):
     """The pair test of the loops: |r_i - r_j| < 2 h_ij."""
     return not (abs(X[XR, i] - X[XR, j]) >= 2.0 * (0.5 * (X[XH, i] + X[XH, j])))
@@ -335,11 +470,9 @@ def _rates_row(X, Q, nx, first, last, i, k_max, axis_i, nu, kind, alpha, beta, e
     s_x = 0.0
     v = X[XC, i] * (1.0 + 1.2 * alpha)
     for j in range(max(0, i - k_max), min(nx, i + k_max + 1)):
-        if j == i and not axis_i:
+        if (j == i and not axis_i) or not _near(X, i, j):
             continue
         near, t_rho, t_u, t_e, t_x, v = pair_of(X, i, j, axis_i, nu, kind, alpha, beta, eta, v)
-        if not near:
-            continue
         s_rho += t_rho
         s_u += t_u
         s_e += t_e
@@ -361,11 +494,9 @@ def _ghost_power(X, Q, nx, first, last, i, k_max, axis_i, nu, kind, alpha, beta,
     gr_e = 0.0
     v = 0.0
     for j in range(max(0, i - k_max), min(nx, i + k_max + 1)):
-        if first <= j < last:
+        if first <= j < last or not _near(X, i, j):
             continue
         near, t_rho, t_u, t_e, t_x, v = pair_of(X, i, j, axis_i, nu, kind, alpha, beta, eta, v)
-        if not near:
-            continue
         if j < first:
             gl_u += t_u
             gl_e += t_e
@@ -413,7 +544,7 @@ def _density_row(X, nx, i, k_max, axis_i, nu, kind):
         if abs(d) >= 2.0 * hij:
             continue
         if axis_i:
-            s += X[XM, j] * axis_kernel(nu, kind, ri, X[XR, j], hij)[0]
+            s += X[XM, j] * averaged_kernel(nu, kind, ri, X[XR, j], hij)[0]
         else:
             s += X[XM, j] / X[XR, j] ** nu * w1(kind, d, hij)
     return s
@@ -593,6 +724,9 @@ def _block_density(X, S1, spans, nx, n_left, n, a, b, k_max, nu, kind, formulati
     """Summation density of the real particles a..b-1 (real indices) into S1[SRHO]."""
     first = n_left
     rho = S1[SRHO]
+    if vector and nu == 2 and kind == 0 and formulation == OMANG:
+        _averaged_density_block(X, rho, spans, first, first + a, first + b, k_max)
+        return
     if vector and not (nu > 0 and formulation == OMANG):
         _classical_density_block(X, rho, spans, first, first + a, first + b, k_max, kind)
         if nu == 0:
@@ -614,9 +748,12 @@ def _block_rates(X, Q, spans, nx, n_left, n, a, b, k_max, nu, kind, formulation,
     last = n_left + n
     xsph_on = xsph != 0.0
     classical = vector and not (nu > 0 and formulation == OMANG)
+    averaged = vector and nu == 2 and kind == 0 and formulation == OMANG
     if classical:
         _classical_block(X, Q, spans, first, first + a, first + b, k_max, nu, kind, alpha, beta, eta, xsph_on)
-    if nu > 0 or not classical:
+    elif averaged:
+        _averaged_block(X, Q, spans, first, first + a, first + b, k_max, alpha, beta, eta, xsph_on)
+    if (nu > 0 or not classical) and not averaged:
         for i in range(first + a, first + b):
             axis_i = near_axis(nu, formulation, X[XR, i], X[XH, i], axis_factor)
             if axis_i or not classical:
