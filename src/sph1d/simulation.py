@@ -315,7 +315,7 @@ class Simulation:
             while state.t < t_next:
                 t1 = t_next if t_next - state.t <= cfg.dt_max * (1.0 + 1e-12) else state.t + cfg.dt_max
                 try:
-                    done = blocks.advance(state.t, t1, dt_floor, substep)
+                    done = blocks.advance(state.t, t1, dt_floor, substep if on_step else None)
                 except BlockError as err:
                     self._block_failure(err, steps, state)
                 except (ArithmeticError, ValueError) as err:

@@ -83,7 +83,7 @@ class BlockStepper:
         self.C = np.zeros((4, nc), dtype=np.int64)
         self.levels = np.zeros(nc, dtype=np.int64)
         self.marks = np.zeros(nc, dtype=np.int64)
-        self.out = np.zeros(8)
+        self.out = np.zeros(9)
         self.ring = 1
         self._allocate(64)
 
@@ -167,10 +167,10 @@ class BlockStepper:
             if on_substep is not None:
                 on_substep(self.state(t), (tau - previous) * dtick, substeps)
             previous = tau
+            finest = max(finest, int(out[8]))
             if tau == end:
                 break
             tau = int(out[0])
-            finest = max(finest, int(self.levels.max()))
         return Advance(work_left, work_right, substeps, particle_steps, finest)
 
 

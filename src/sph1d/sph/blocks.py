@@ -242,7 +242,7 @@ def block_substep(
     QN, X, reach, levels, marks are scratch.  ``ring`` is the width of the rings
     in chunks (1 if no particle reaches farther than a chunk).  Writes into
     out: [next tick, active particles, particle of a collapse, work left,
-    work right, ghosts needed left, right, ring used].  Returns OK,
+    work right, ghosts needed left, right, ring used, finest level].  Returns OK,
     SUSPECT, COLLAPSE or WALL_TOO_CLOSE.
     """
     n = S.shape[1]
@@ -333,6 +333,11 @@ def block_substep(
     for c in range(nc):
         if 1 <= marks[c] <= 2:
             lo, hi = _chunk_range(c, n)
+            if marks[c] == 2:
+                # only the particles within g of an active one: the others' densities are not read
+                lo, hi = _near_active(marks, c, n, g, ring)
+                if hi <= lo:
+                    continue
             rlo, rhi = _run_bounds(marks, c, n, n_left, nx, 3)
             k_max = _offsets_within(reach, lo + n_left, hi + n_left, g, rlo, rhi)
             spans = np.empty((2, 2 * k_max + 1), dtype=np.int64)
@@ -432,10 +437,35 @@ def block_substep(
         if marks[c] == 1:
             wake_neighbours(tau, dtick, S, Q, H, D, C, c, n)
     next_tick = C[CT1, 0]
+    finest = 0
     for c in range(nc):
         next_tick = min(next_tick, C[CT1, c])
+        finest = max(finest, C[CLEV, c])
     out[0] = next_tick
+    out[8] = finest
     return SUSPECT if bad else OK
+
+
+@njit(cache=True, error_model="numpy")
+def _near_active(marks, c, n, g, ring):
+    """The particles of ring chunk c within g (in index) of an active chunk: (lo, hi)."""
+    nc = marks.size
+    lo, hi = _chunk_range(c, n)
+    first = hi
+    last = lo
+    for other in range(max(0, c - ring), min(nc, c + ring + 1)):
+        if marks[other] != 1:
+            continue
+        a, b = _chunk_range(other, n)
+        if other < c:  # an active chunk on the left: the particles of c up to b + g
+            start, end = lo, min(hi, b + g)
+        else:  # on the right: from a - g
+            start, end = max(lo, a - g), hi
+        first = min(first, start)
+        last = max(last, end)
+    if first >= last:
+        return lo, lo
+    return first, last
 
 
 @njit(cache=True, error_model="numpy")
