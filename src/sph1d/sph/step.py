@@ -279,8 +279,8 @@ def pair_of(X, i, j, axis_i, nu, kind, alpha, beta, eta, v_i):
 def _classical_offset(X, Q, first, lo, hi, k, nu, kind, alpha, beta, eta, xsph_on, planar):
     """Add the terms of the neighbours i + k to the rows of the real particles i = lo..hi-1.
 
-    ``planar`` (a literal at the call) lets the compiler drop the divisions
-    by r^nu = 1, which changes no bit.
+    ``planar`` and ``xsph_on`` are literals at the call: the compiler drops
+    the divisions by r^nu = 1 (which changes no bit) and the XSPH terms.
     """
     i0 = uint64(lo)
     j0 = uint64(lo + k)
@@ -322,10 +322,15 @@ def _classical_block(X, Q, spans, first, a, b, k_max, nu, kind, alpha, beta, eta
         hi = spans[1, k + k_max]
         if k == 0 or hi <= lo:
             continue
-        if nu == 0:
-            _classical_offset(X, Q, first, lo, hi, k, 0, kind, alpha, beta, eta, xsph_on, True)
+        # literal flags: the compiler drops the divisions by r^nu = 1 and the unused XSPH terms
+        if nu == 0 and xsph_on:
+            _classical_offset(X, Q, first, lo, hi, k, 0, kind, alpha, beta, eta, True, True)
+        elif nu == 0:
+            _classical_offset(X, Q, first, lo, hi, k, 0, kind, alpha, beta, eta, False, True)
+        elif xsph_on:
+            _classical_offset(X, Q, first, lo, hi, k, nu, kind, alpha, beta, eta, True, False)
         else:
-            _classical_offset(X, Q, first, lo, hi, k, nu, kind, alpha, beta, eta, xsph_on, False)
+            _classical_offset(X, Q, first, lo, hi, k, nu, kind, alpha, beta, eta, False, False)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -369,10 +374,12 @@ def _averaged_block(X, Q, spans, first, a, b, k_max, alpha, beta, eta, xsph_on):
         hi = spans[1, k + k_max]
         if hi <= lo:
             continue
-        if k == 0:
-            _averaged_offset(X, Q, first, lo, hi, k, alpha, beta, eta, xsph_on, True)
+        if k == 0:  # (literal flags, as in _classical_block)
+            _averaged_offset(X, Q, first, lo, hi, k, alpha, beta, eta, False, True)
+        elif xsph_on:
+            _averaged_offset(X, Q, first, lo, hi, k, alpha, beta, eta, True, False)
         else:
-            _averaged_offset(X, Q, first, lo, hi, k, alpha, beta, eta, xsph_on, False)
+            _averaged_offset(X, Q, first, lo, hi, k, alpha, beta, eta, False, False)
 
 
 @njit(cache=True, error_model="numpy")
