@@ -26,6 +26,7 @@ from sph1d.sph import step as fused
 from sph1d.state import ParticleState
 
 STEPPINGS = ("global", "block")
+BATCH = 256  # substeps per compiled call where boundaries and EOS do not depend on time
 
 
 class BlockError(RuntimeError):
@@ -111,6 +112,18 @@ class BlockStepper:
         return Rates(np.zeros(self.n), Q[fused.QU], Q[fused.QE], Q[fused.QX], Q[fused.QV], Q[fused.QRHO],
                      float(Q[fused.QPL].sum()), float(Q[fused.QPR].sum()))
 
+    def _raise_for(self, status: int, t: float) -> None:
+        """Raise for a substep that did not end well."""
+        if status == blocks.WALL_TOO_CLOSE:
+            raise ValueError(
+                f"the inner wall at r = {self.scheme.left.position(t):g} is too close to the axis for mirror ghosts "
+                f"(an image falls at r <= 0); use r_min = 0 with boundaries.left = 'centre'"
+            )
+        if status == blocks.COLLAPSE:
+            raise BlockError("collapse", t, int(self.out[2]), self.current_state(t))
+        if status == blocks.SUSPECT:
+            raise BlockError("check", t, -1, self.current_state(t))
+
     def current_state(self, t: float) -> ParticleState:
         """A copy of the particles where the last substep saw them (for error messages)."""
         state = ParticleState(t, *self.S.copy())
@@ -134,6 +147,9 @@ class BlockStepper:
         work_left = work_right = 0.0
         substeps = particle_steps = 0
         previous = 0
+        if not (left.moving or right.moving or eos.name == "isothermal"):
+            # nothing depends on time but the particles: batches of substeps in one compiled call
+            return self._advance_in_batches(t0, t1, tau, end, dtick, delta, dt_floor, finest, on_substep)
         while True:
             t = t1 if tau == end else t0 + tau * dtick
             while True:
@@ -150,15 +166,7 @@ class BlockStepper:
                     break
                 self._allocate(int(max(self.out[5], self.out[6]) * 1.5) + 16)
             out = self.out
-            if status == blocks.WALL_TOO_CLOSE:
-                raise ValueError(
-                    f"the inner wall at r = {left.position(t):g} is too close to the axis for mirror ghosts "
-                    f"(an image falls at r <= 0); use r_min = 0 with boundaries.left = 'centre'"
-                )
-            if status == blocks.COLLAPSE:
-                raise BlockError("collapse", t, int(out[2]), self.current_state(t))
-            if status == blocks.SUSPECT:
-                raise BlockError("check", t, -1, self.current_state(t))
+            self._raise_for(status, t)
             self.ring = max(1, int(out[7]))
             substeps += 1
             particle_steps += int(out[1])
@@ -173,7 +181,48 @@ class BlockStepper:
             tau = int(out[0])
         return Advance(work_left, work_right, substeps, particle_steps, finest)
 
+    
+    def _advance_in_batches(self, t0, t1, tau, end, dtick, delta, dt_floor, finest, on_substep) -> Advance:
+        """advance() in batches of BATCH substeps (walls, centre, free ends; an EOS without c(t))."""
+        scheme = self.scheme
+        left, right, eos = scheme.left, scheme.right, scheme.eos
+        acc = np.zeros(7)
+        work_left = work_right = 0.0
+        substeps = particle_steps = 0
+        previous = 0
+        while True:
+            status = blocks.block_run(
+                BATCH, tau, end, dtick, delta, dt_floor, self.S, self.Q, self.H, self.D, self.C, self.E, self.QE,
+                self.X, self.reach, self.levels, self.marks, self.out, acc,
+                scheme.nu, scheme.kernel, scheme.formulation, self.vector, scheme.h_factor * 2.0,
+                scheme.alpha, scheme.beta, scheme.eta, scheme.axis_factor, scheme.xsph, eos.uses_energy,
+                left.ghosts, left.name == "centre", left.position(t0), left.velocity(t0),
+                right.ghosts, right.position(t0), right.velocity(t0),
+                eos.code, eos.params(t0), self.courant, self.force_factor, self.ring,
+            )
+            substeps += int(acc[1])
+            particle_steps += int(acc[2])
+            work_left += acc[3]
+            work_right += acc[4]
+            finest = max(finest, int(acc[5]))
+            if acc[1] > 0:
+                self.ring = int(acc[6])
+            last = int(acc[0])
+            t = t1 if last == end else t0 + last * dtick
+            if status == 1:  # GROW: more room for ghosts, then this substep again
+                self._allocate(int(max(self.out[5], self.out[6]) * 1.5) + 16)
+                tau = last
+                continue
+            self._raise_for(status, t)
+            if on_substep is not None and acc[1] > 0:
+                on_substep(self.state(t), (last - previous) * dtick, substeps)
+            previous = last
+            if last == end:
+                return Advance(work_left, work_right, substeps, particle_steps, finest)
+            tau = int(self.out[0])
+
 
 def block_step_limit(delta: float) -> float:
     """The finest step block steps can take within a top step of length delta."""
     return delta / math.ldexp(1.0, blocks.LEVELS)
+

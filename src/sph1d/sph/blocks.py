@@ -513,3 +513,45 @@ def start_levels(tau, dtick, delta, S, Q, H, D, C, levels, courant, force_factor
         C[CTB, c] = tau
         open_step(tau, dtick, S, Q, H, D, C, c, min(levels[c], LEVELS), n, True)
     return worst
+
+
+@njit(cache=True, error_model="numpy")
+def block_run(
+    max_substeps, tau, end, dtick, delta, dt_floor, S, Q, H, D, C, E, QN, X, reach, levels, marks, out, acc,
+    nu, kind, formulation, vector, hf2, alpha, beta, eta, axis_factor, xsph, uses_energy,
+    left_kind, left_centre, x_left, u_left, right_kind, x_right, u_right,
+    eos_code, eos_params, courant, force_factor, ring,
+):
+    """Up to ``max_substeps`` substeps of :func:`block_substep` from tick tau, with boundaries and EOS fixed in time.
+
+    Stops early at tick ``end`` or at a status other than OK.  acc receives
+    [tick of the last substep, substeps done, active particles, work left,
+    work right, finest level, ring]; returns the last status.
+    """
+    acc[1] = 0.0
+    acc[2] = 0.0
+    acc[3] = 0.0
+    acc[4] = 0.0
+    acc[5] = 0.0
+    status = OK
+    while True:
+        status = block_substep(
+            tau, dtick, delta, dt_floor, S, Q, H, D, C, E, QN, X, reach, levels, marks, out,
+            nu, kind, formulation, vector, hf2, alpha, beta, eta, axis_factor, xsph, uses_energy,
+            left_kind, left_centre, x_left, u_left, right_kind, x_right, u_right,
+            eos_code, eos_params, courant, force_factor, ring,
+        )
+        acc[0] = tau
+        if status != OK:
+            break
+        ring = max(1, np.int64(out[7]))
+        acc[1] += 1.0
+        acc[2] += out[1]
+        acc[3] += out[3]
+        acc[4] += out[4]
+        acc[5] = max(acc[5], out[8])
+        acc[6] = ring
+        if tau == end or acc[1] >= max_substeps:
+            break
+        tau = np.int64(out[0])
+    return status
