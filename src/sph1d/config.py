@@ -110,6 +110,7 @@ class TimeSection:
     dt_min: float = option(1e-12, "smallest allowed time step, as a fraction of t_end - t_start (collapse)")
     stepping: str = option("global", "global (one time step for all particles) or block (power-of-two steps per chunk of particles)",
                            choices=("global", "block"))
+    block_size: int = option(64, "time.stepping = block: particles per chunk (each chunk has its own step)")
 
 
 @dataclass
@@ -327,6 +328,7 @@ def validate(config: Config) -> None:
         value = getattr(t, name)
         need(0.0 < value <= 1.0, f"time.{name} = {value!r} must be in (0, 1]")
     need(t.dt_max > 0.0, f"time.dt_max = {t.dt_max!r} must be > 0")
+    need(t.block_size >= 1, f"time.block_size = {t.block_size!r} must be >= 1")
     need(0.0 < t.dt_min < 1.0, f"time.dt_min = {t.dt_min!r} must be in (0, 1)")
     need(s.h_factor > 0.0, f"sph.h_factor = {s.h_factor!r} must be > 0")
     for name in ("alpha", "beta", "eta", "xsph"):

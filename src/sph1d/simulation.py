@@ -204,7 +204,8 @@ class Simulation:
             why = block_unsupported(self.scheme, time_cfg.integrator)
             if why:
                 raise ConfigError(f"time.stepping = 'block' does not support {why}")
-            self.blocks = BlockStepper(self.scheme, self.state.n, time_cfg.courant, time_cfg.force_factor)
+            self.blocks = BlockStepper(self.scheme, self.state.n, time_cfg.courant, time_cfg.force_factor,
+                                       chunk=time_cfg.block_size)
         self.initial = self.state.copy()
         self._check(self.state, 0)
 

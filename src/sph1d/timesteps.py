@@ -65,7 +65,8 @@ class BlockStepper:
 
     name = "block"
 
-    def __init__(self, scheme: SPHScheme, n: int, courant: float, force_factor: float, vector: bool = True):
+    def __init__(self, scheme: SPHScheme, n: int, courant: float, force_factor: float, vector: bool = True,
+                 chunk: int = blocks.CHUNK):
         why = block_unsupported(scheme, "leapfrog")
         if why:
             raise ValueError(f"block time steps do not support {why}")
@@ -74,7 +75,10 @@ class BlockStepper:
         self.courant = float(courant)
         self.force_factor = float(force_factor)
         self.vector = bool(vector)
-        nc = (n + blocks.CHUNK - 1) // blocks.CHUNK
+        if chunk < 1:
+            raise ValueError(f"time.block_size = {chunk!r} must be >= 1")
+        self.chunk = int(chunk)
+        nc = (n + self.chunk - 1) // self.chunk
         self.S = np.zeros((fused.NS, n))
         self.Q = np.zeros((fused.NQ, n))
         self.H = np.zeros((2, n))
@@ -127,7 +131,7 @@ class BlockStepper:
     def current_state(self, t: float) -> ParticleState:
         """A copy of the particles where the last substep saw them (for error messages)."""
         state = ParticleState(t, *self.S.copy())
-        marked = np.repeat(self.marks > 0, blocks.CHUNK)[: self.n]
+        marked = np.repeat(self.marks > 0, self.chunk)[: self.n]
         state.r[marked] = self.E[fused.SR][marked]
         return state
 
@@ -138,10 +142,10 @@ class BlockStepper:
         delta = t1 - t0
         dtick = delta / float(1 << blocks.LEVELS)
         finest = blocks.start_levels(0, dtick, delta, self.S, self.Q, self.H, self.D, self.C, self.levels,
-                                     self.courant, self.force_factor, self.n)
+                                     self.courant, self.force_factor, self.n, self.chunk)
         if finest > blocks.LEVELS:
             c = int(np.argmax(self.levels))
-            raise BlockError("collapse", t0, c * blocks.CHUNK, self.state(t0))
+            raise BlockError("collapse", t0, c * self.chunk, self.state(t0))
         end = 1 << blocks.LEVELS
         tau = int(self.C[blocks.CT1].min())
         work_left = work_right = 0.0
@@ -160,7 +164,7 @@ class BlockStepper:
                     scheme.alpha, scheme.beta, scheme.eta, scheme.axis_factor, scheme.xsph, eos.uses_energy,
                     left.ghosts, left.name == "centre", left.position(t), left.velocity(t),
                     right.ghosts, right.position(t), right.velocity(t),
-                    eos.code, eos.params(t), self.courant, self.force_factor, self.ring,
+                    eos.code, eos.params(t), self.courant, self.force_factor, self.ring, self.chunk,
                 )
                 if status != 1:  # GROW
                     break
@@ -198,7 +202,7 @@ class BlockStepper:
                 scheme.alpha, scheme.beta, scheme.eta, scheme.axis_factor, scheme.xsph, eos.uses_energy,
                 left.ghosts, left.name == "centre", left.position(t0), left.velocity(t0),
                 right.ghosts, right.position(t0), right.velocity(t0),
-                eos.code, eos.params(t0), self.courant, self.force_factor, self.ring,
+                eos.code, eos.params(t0), self.courant, self.force_factor, self.ring, self.chunk,
             )
             substeps += int(acc[1])
             particle_steps += int(acc[2])

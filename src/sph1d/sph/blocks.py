@@ -1,6 +1,6 @@
 """Individual time steps: chunks of particles on their own power-of-two steps (kick-drift-kick).
 
-The particles are cut into chunks of ``CHUNK`` neighbours.  A top step of
+The particles are cut into chunks of ``chunk`` neighbours (``time.block_size``, CHUNK = 64 by default).  A top step of
 length Delta (to the next output time) is 2**LEVELS ticks; a chunk on level
 l takes steps of Delta / 2**l, i.e. 2**(LEVELS - l) ticks, that start on a
 multiple of their length.  Every chunk follows the leapfrog of
@@ -93,8 +93,8 @@ def _dt_want(S, Q, i, courant, force_factor):
 
 
 @njit(cache=True, error_model="numpy")
-def _chunk_range(c, n):
-    return c * CHUNK, min(n, (c + 1) * CHUNK)
+def _chunk_range(c, n, chunk):
+    return c * chunk, min(n, (c + 1) * chunk)
 
 
 @njit(cache=True, error_model="numpy")
@@ -139,9 +139,9 @@ def _offsets_within(reach, lo, hi, g, rlo, rhi):
 
 
 @njit(cache=True, error_model="numpy")
-def predict(tau, dtick, S, Q, H, D, C, E, c, n, active):
+def predict(tau, dtick, S, Q, H, D, C, E, c, n, chunk, active):
     """Positions at tick tau and the predicted u, e of chunk c into E (m too)."""
-    lo, hi = _chunk_range(c, n)
+    lo, hi = _chunk_range(c, n, chunk)
     since = (tau - C[CTB, c]) * dtick
     half = 0.5 * ((C[CT1, c] - C[CT0, c]) * dtick)
     ahead = (tau - C[CT0, c]) * dtick - half  # time past the middle of the step
@@ -157,13 +157,13 @@ def predict(tau, dtick, S, Q, H, D, C, E, c, n, active):
 
 
 @njit(cache=True, error_model="numpy")
-def open_step(tau, dtick, S, Q, H, D, C, c, level, n, position_now):
+def open_step(tau, dtick, S, Q, H, D, C, c, level, n, chunk, position_now):
     """Start chunk c on a step of ``level`` at tick tau: opening kick, drift from the position now.
 
     ``position_now``: True if S[SR] is the position at tau (a chunk that just
     ended its step); else the present position is taken from the drift.
     """
-    lo, hi = _chunk_range(c, n)
+    lo, hi = _chunk_range(c, n, chunk)
     length = ticks(level)
     half = 0.5 * (length * dtick)
     since = (tau - C[CTB, c]) * dtick
@@ -181,7 +181,7 @@ def open_step(tau, dtick, S, Q, H, D, C, c, level, n, position_now):
 
 
 @njit(cache=True, error_model="numpy")
-def _wake(tau, dtick, S, Q, H, D, C, c, level, n):
+def _wake(tau, dtick, S, Q, H, D, C, c, level, n, chunk):
     """Cut the step of inactive chunk c to end at the next tick of ``level`` (it started at C[CT0, c]).
 
     The opening kick is redone for the shorter step; the drift continues
@@ -191,7 +191,7 @@ def _wake(tau, dtick, S, Q, H, D, C, c, level, n):
     end = (tau // length + 1) * length
     if end >= C[CT1, c]:
         return False
-    lo, hi = _chunk_range(c, n)
+    lo, hi = _chunk_range(c, n, chunk)
     half = 0.5 * ((end - C[CT0, c]) * dtick)
     since = (tau - C[CTB, c]) * dtick
     for i in range(lo, hi):
@@ -208,7 +208,7 @@ def _wake(tau, dtick, S, Q, H, D, C, c, level, n):
 
 
 @njit(cache=True, error_model="numpy")
-def wake_neighbours(tau, dtick, S, Q, H, D, C, first, n):
+def wake_neighbours(tau, dtick, S, Q, H, D, C, first, n, chunk):
     """Enforce the step ratio outwards from chunk ``first``: wake every chunk too slow for its neighbour."""
     nc = C.shape[1]
     woken = 0
@@ -221,7 +221,7 @@ def wake_neighbours(tau, dtick, S, Q, H, D, C, first, n):
             allowed = C[CLEV, c] - SPREAD
             if C[CLEV, nb] >= allowed or C[CT1, nb] == tau:
                 break
-            if not _wake(tau, dtick, S, Q, H, D, C, nb, allowed, n):
+            if not _wake(tau, dtick, S, Q, H, D, C, nb, allowed, n, chunk):
                 break
             woken += 1
             c = nb
@@ -233,7 +233,7 @@ def block_substep(
     tau, dtick, delta, dt_floor, S, Q, H, D, C, E, QN, X, reach, levels, marks, out,
     nu, kind, formulation, vector, hf2, alpha, beta, eta, axis_factor, xsph, uses_energy,
     left_kind, left_centre, x_left, u_left, right_kind, x_right, u_right,
-    eos_code, eos_params, courant, force_factor, ring,
+    eos_code, eos_params, courant, force_factor, ring, chunk,
 ):
     """Advance the chunks whose steps end at tick tau (see the module docstring).
 
@@ -262,20 +262,20 @@ def block_substep(
                             marks[nb] = mark
         for c in range(nc):
             if marks[c] > 0:
-                predict(tau, dtick, S, Q, H, D, C, E, c, n, marks[c] == 1)
+                predict(tau, dtick, S, Q, H, D, C, E, c, n, chunk, marks[c] == 1)
         r = E[SR]
         # h for chunks marked 1..3 (a particle at the end of a run of marks uses its outer neighbour)
         first_gap = 2.0 * (r[0] - x_left) if left_kind == MIRROR else r[1] - r[0]
         last_gap = 2.0 * (x_right - r[n - 1]) if right_kind == MIRROR else r[n - 1] - r[n - 2]
         for c in range(nc):
             if 1 <= marks[c] <= 3:
-                lo, hi = _chunk_range(c, n)
+                lo, hi = _chunk_range(c, n, chunk)
                 for i in range(lo, hi):
                     before = first_gap if i == 0 else r[i] - r[i - 1]
                     after = last_gap if i == n - 1 else r[i + 1] - r[i]
                     E[SH, i] = hf2 * before * after / (before + after)
         if left_centre and r[0] < 0.0 and marks[0] == 1:  # SPHScheme.through_centre, as the leapfrog does
-            for i in range(min(CHUNK, n)):
+            for i in range(min(chunk, n)):
                 if r[i] < 0.0:
                     r[i] = -r[i]
                     E[SU, i] = -E[SU, i]
@@ -284,12 +284,12 @@ def block_substep(
         n_left = 0
         n_right = 0
         if left_kind == MIRROR and 1 <= marks[0] <= 3:
-            lo, hi = _chunk_range(0, n)
-            hi = _chunk_range(min(nc - 1, 2 * ring), n)[1]
+            lo, hi = _chunk_range(0, n, chunk)
+            hi = _chunk_range(min(nc - 1, 2 * ring), n, chunk)[1]
             reach_left = _wall_reach(r, E[SH], x_left, True, lo, hi)
             n_left = min(_wall_needed(r, E[SH], x_left, True, reach_left, lo, hi), n)
         if right_kind == MIRROR and 1 <= marks[nc - 1] <= 3:
-            lo = _chunk_range(max(0, nc - 1 - 2 * ring), n)[0]
+            lo = _chunk_range(max(0, nc - 1 - 2 * ring), n, chunk)[0]
             hi = n
             reach_right = _wall_reach(r, E[SH], x_right, False, lo, hi)
             n_right = min(_wall_needed(r, E[SH], x_right, False, reach_right, lo, hi), n)
@@ -302,7 +302,7 @@ def block_substep(
             return WALL_TOO_CLOSE
         # the geometry of the rings in X, and the reach of every particle in them
         for c in range(nc):
-            lo, hi = _chunk_range(c, n)
+            lo, hi = _chunk_range(c, n, chunk)
             if 1 <= marks[c] <= 3:
                 _fill_geometry(X, E, n_left, nu, lo, hi)
             elif marks[c] == 4:
@@ -314,31 +314,31 @@ def block_substep(
         g = 0
         for c in range(nc):
             if 1 <= marks[c] <= 3:
-                lo, hi = _chunk_range(c, n)
-                rlo, rhi = _run_bounds(marks, c, n, n_left, nx, 4)
+                lo, hi = _chunk_range(c, n, chunk)
+                rlo, rhi = _run_bounds(marks, c, n, chunk, n_left, nx, 4)
                 best, touched = _own_reach_within(X, reach, lo + n_left, hi + n_left, rlo, rhi, nx)
                 g = max(g, best)
                 too_far |= touched
         if n_left:
-            best, touched = _own_reach_within(X, reach, 0, n_left, 0, _chunk_range(min(nc - 1, 2 * ring), n)[1] + n_left, nx)
+            best, touched = _own_reach_within(X, reach, 0, n_left, 0, _chunk_range(min(nc - 1, 2 * ring), n, chunk)[1] + n_left, nx)
             g = max(g, best)
         if n_right:
-            best, touched = _own_reach_within(X, reach, n_left + n, nx, _chunk_range(max(0, nc - 1 - 2 * ring), n)[0] + n_left, nx, nx)
+            best, touched = _own_reach_within(X, reach, n_left + n, nx, _chunk_range(max(0, nc - 1 - 2 * ring), n, chunk)[0] + n_left, nx, nx)
             g = max(g, best)
-        if (g < ring * CHUNK and not too_far) or ring >= nc:
+        if (g < ring * chunk and not too_far) or ring >= nc:
             break
         ring += 1  # some particle reaches farther than the rings: widen them and start again
     out[7] = ring
     # -- density, EOS and the fields in X, on the density ring (and the active chunks)
     for c in range(nc):
         if 1 <= marks[c] <= 2:
-            lo, hi = _chunk_range(c, n)
+            lo, hi = _chunk_range(c, n, chunk)
             if marks[c] == 2:
                 # only the particles within g of an active one: the others' densities are not read
-                lo, hi = _near_active(marks, c, n, g, ring)
+                lo, hi = _near_active(marks, c, n, chunk, g, ring)
                 if hi <= lo:
                     continue
-            rlo, rhi = _run_bounds(marks, c, n, n_left, nx, 3)
+            rlo, rhi = _run_bounds(marks, c, n, chunk, n_left, nx, 3)
             k_max = _offsets_within(reach, lo + n_left, hi + n_left, g, rlo, rhi)
             spans = np.empty((2, 2 * k_max + 1), dtype=np.int64)
             _spans(X, reach, lo + n_left, hi + n_left, k_max, nx, spans)
@@ -356,9 +356,9 @@ def block_substep(
     for c in range(nc):
         if marks[c] != 1:
             continue
-        lo, hi = _chunk_range(c, n)
+        lo, hi = _chunk_range(c, n, chunk)
         active += hi - lo
-        rlo, rhi = _run_bounds(marks, c, n, n_left, nx, 3)
+        rlo, rhi = _run_bounds(marks, c, n, chunk, n_left, nx, 3)
         k_max = _offsets_within(reach, lo + n_left, hi + n_left, g, rlo, rhi)
         spans = np.empty((2, 2 * k_max + 1), dtype=np.int64)
         _spans(X, reach, lo + n_left, hi + n_left, k_max, nx, spans)
@@ -400,9 +400,9 @@ def block_substep(
     # positions in the rings must stay ordered
     for c in range(nc):
         if marks[c] > 0:
-            lo, hi = _chunk_range(c, n)
+            lo, hi = _chunk_range(c, n, chunk)
             for i in range(max(lo, 1), hi):
-                if marks[(i - 1) // CHUNK] > 0 and not (E[SR, i] - E[SR, i - 1] > 0.0):
+                if marks[(i - 1) // chunk] > 0 and not (E[SR, i] - E[SR, i - 1] > 0.0):
                     bad |= NOT_ORDERED
     out[1] = active
     out[2] = collapse
@@ -430,12 +430,12 @@ def block_substep(
         if marks[c] == 1:
             level = levels[c]
             if level > LEVELS:
-                out[2] = _chunk_range(c, n)[0]
+                out[2] = _chunk_range(c, n, chunk)[0]
                 return COLLAPSE
-            open_step(tau, dtick, S, Q, H, D, C, c, level, n, True)
+            open_step(tau, dtick, S, Q, H, D, C, c, level, n, chunk, True)
     for c in range(nc):
         if marks[c] == 1:
-            wake_neighbours(tau, dtick, S, Q, H, D, C, c, n)
+            wake_neighbours(tau, dtick, S, Q, H, D, C, c, n, chunk)
     next_tick = C[CT1, 0]
     finest = 0
     for c in range(nc):
@@ -447,16 +447,16 @@ def block_substep(
 
 
 @njit(cache=True, error_model="numpy")
-def _near_active(marks, c, n, g, ring):
+def _near_active(marks, c, n, chunk, g, ring):
     """The particles of ring chunk c within g (in index) of an active chunk: (lo, hi)."""
     nc = marks.size
-    lo, hi = _chunk_range(c, n)
+    lo, hi = _chunk_range(c, n, chunk)
     first = hi
     last = lo
     for other in range(max(0, c - ring), min(nc, c + ring + 1)):
         if marks[other] != 1:
             continue
-        a, b = _chunk_range(other, n)
+        a, b = _chunk_range(other, n, chunk)
         if other < c:  # an active chunk on the left: the particles of c up to b + g
             start, end = lo, min(hi, b + g)
         else:  # on the right: from a - g
@@ -469,7 +469,7 @@ def _near_active(marks, c, n, g, ring):
 
 
 @njit(cache=True, error_model="numpy")
-def _run_bounds(marks, c, n, n_left, nx, deepest):
+def _run_bounds(marks, c, n, chunk, n_left, nx, deepest):
     """Extended-index bounds of the run of chunks marked 1..deepest around chunk c."""
     nc = marks.size
     a = c
@@ -478,20 +478,20 @@ def _run_bounds(marks, c, n, n_left, nx, deepest):
     b = c
     while b < nc - 1 and 1 <= marks[b + 1] <= deepest:
         b += 1
-    rlo = 0 if a == 0 else _chunk_range(a, n)[0] + n_left
-    rhi = nx if b == nc - 1 else _chunk_range(b, n)[1] + n_left
+    rlo = 0 if a == 0 else _chunk_range(a, n, chunk)[0] + n_left
+    rhi = nx if b == nc - 1 else _chunk_range(b, n, chunk)[1] + n_left
     return rlo, rhi
 
 
 @njit(cache=True, error_model="numpy")
-def start_levels(tau, dtick, delta, S, Q, H, D, C, levels, courant, force_factor, n):
+def start_levels(tau, dtick, delta, S, Q, H, D, C, levels, courant, force_factor, n, chunk):
     """Open the first steps of a top step: each chunk's level from its limits, then the step ratio.
 
     Returns the finest level (LEVELS + 1 if some chunk needs a step finer than the finest).
     """
     nc = C.shape[1]
     for c in range(nc):
-        lo, hi = _chunk_range(c, n)
+        lo, hi = _chunk_range(c, n, chunk)
         dt_want = np.inf
         for i in range(lo, hi):
             dt_want = min(dt_want, _dt_want(S, Q, i, courant, force_factor))
@@ -511,7 +511,7 @@ def start_levels(tau, dtick, delta, S, Q, H, D, C, levels, courant, force_factor
     for c in range(nc):
         worst = max(worst, levels[c])
         C[CTB, c] = tau
-        open_step(tau, dtick, S, Q, H, D, C, c, min(levels[c], LEVELS), n, True)
+        open_step(tau, dtick, S, Q, H, D, C, c, min(levels[c], LEVELS), n, chunk, True)
     return worst
 
 
@@ -520,7 +520,7 @@ def block_run(
     max_substeps, tau, end, dtick, delta, dt_floor, S, Q, H, D, C, E, QN, X, reach, levels, marks, out, acc,
     nu, kind, formulation, vector, hf2, alpha, beta, eta, axis_factor, xsph, uses_energy,
     left_kind, left_centre, x_left, u_left, right_kind, x_right, u_right,
-    eos_code, eos_params, courant, force_factor, ring,
+    eos_code, eos_params, courant, force_factor, ring, chunk,
 ):
     """Up to ``max_substeps`` substeps of :func:`block_substep` from tick tau, with boundaries and EOS fixed in time.
 
@@ -539,7 +539,7 @@ def block_run(
             tau, dtick, delta, dt_floor, S, Q, H, D, C, E, QN, X, reach, levels, marks, out,
             nu, kind, formulation, vector, hf2, alpha, beta, eta, axis_factor, xsph, uses_energy,
             left_kind, left_centre, x_left, u_left, right_kind, x_right, u_right,
-            eos_code, eos_params, courant, force_factor, ring,
+            eos_code, eos_params, courant, force_factor, ring, chunk,
         )
         acc[0] = tau
         if status != OK:
