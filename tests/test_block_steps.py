@@ -1,0 +1,81 @@
+"""Block (individual power-of-two) time steps against the global step: same solution, no worse energy.
+
+The block scheme is the same leapfrog on each chunk of particles with its own
+step, so it cannot reproduce the global run bit for bit (its steps are powers
+of two of the output interval, and neighbours are predicted); the bounds
+below are the measured differences (in the comments) with a margin.
+"""
+
+import numpy as np
+import pytest
+
+import sph1d
+from sph1d.config import ConfigError
+
+
+def _both(problem, nu, n, *overrides):
+    results = {}
+    for stepping in ("global", "block"):
+        config = sph1d.load_config(problem, nu=nu, n=n, overrides=[f"time.stepping={stepping}", *overrides])
+        simulation = sph1d.Simulation(config)
+        result = simulation.run()
+        compared = simulation.compare(result.final) if config.problem.compare != "none" else None
+        results[stepping] = (result, compared[2] if compared else None)
+    return results["global"], results["block"]
+
+
+def _l1_difference(a, b):
+    """Mass-weighted L1 difference of the densities, relative: sum m |rho_a - rho_b| / sum m rho_a."""
+    return np.sum(a.m * np.abs(b.rho - a.rho)) / np.sum(a.m * a.rho)
+
+
+@pytest.mark.parametrize("nu,overrides,bound", [
+    (0, [], 3e-5),                                   # measured 1.44e-5
+    (0, ["particles.spacing=equal-mass"], 7e-5),     # 3.57e-5
+    (1, [], 6e-5),                                   # 3.09e-5
+    (2, [], 1.1e-4),                                 # 5.70e-5
+    (2, ["sph.formulation=paper"], 5e-5),            # 2.54e-5
+])
+def test_block_steps_agree_with_the_global_step_on_sod(nu, overrides, bound):
+    n = 400 if nu == 0 else 300
+    (glob, l1_glob), (block, l1_block) = _both("sod", nu, n, *overrides)
+    assert _l1_difference(glob.final, block.final) < bound
+    # as close to the exact (or reference) solution: L1(rho) within 0.5 %
+    assert abs(l1_block - l1_glob) < 5e-3 * l1_glob
+    assert block.balance.mass_change == 0.0
+    assert np.all(np.diff(block.final.r) > 0)
+
+
+@pytest.mark.parametrize("nu,overrides", [(0, []), (0, ["particles.spacing=equal-mass"]), (1, []), (2, [])])
+def test_block_steps_keep_total_energy_at_least_as_well_on_sod(nu, overrides):
+    """Measured imbalances (global, block): -1.4e-6, +1.2e-7; -1.9e-6, +9.6e-7; -3.5e-6, -4.1e-7; -4.2e-6, +1.3e-6."""
+    (glob, _), (block, _) = _both("sod", nu, 400 if nu == 0 else 300)
+    assert abs(block.balance.energy_imbalance) <= abs(glob.balance.energy_imbalance)
+
+
+def test_block_steps_skip_gas_at_rest():
+    """A blast in cold gas at rest: the gas the shock has not reached costs nothing.
+
+    Measured on 4000 particles (the hot ball in the first 20) to t = 0.01: the
+    block steps do 0.077 of the particle updates of the global step, the
+    densities differ by 4.1e-7 (L1, relative), the energy imbalances are
+    +5.8e-6 (global) and +5.4e-6 (block).
+    """
+    overrides = ["time.t_end=0.01", "problem.compare=none"]
+    (glob, _), (block, _) = _both("sedov", 2, 4000, *overrides)
+    assert block.particle_steps < 0.1 * glob.particle_steps
+    assert _l1_difference(glob.final, block.final) < 1e-6
+    assert abs(block.balance.energy_imbalance) <= abs(glob.balance.energy_imbalance)
+
+
+def test_block_steps_land_on_every_output_time():
+    config = sph1d.load_config("sod", n=200, overrides=["time.stepping=block", "time.outputs=[0.05, 0.1, 0.15]",
+                                                      "problem.compare=none"])
+    result = sph1d.run(config)
+    assert [s.t for s in result.snapshots] == [0.0, 0.05, 0.1, 0.15, 0.2]
+
+
+def test_block_steps_need_the_leapfrog_and_summation_density():
+    for unsupported in ("time.integrator=euler", "sph.density=continuity"):
+        with pytest.raises(ConfigError, match="block"):
+            sph1d.Simulation(sph1d.load_config("sod", n=100, overrides=["time.stepping=block", unsupported]))
