@@ -138,7 +138,7 @@ class EngineSection:
     path: str = option("auto", "auto (fused where supported), fused (one compiled call per step) or plain (the reference path)",
                        choices=("auto", "fused", "plain"))
     threads: int = option(0, "threads of the fused step: 0 = all cores from engine.parallel_from particles up, else this many")
-    parallel_from: int = option(50000, "with engine.threads = 0: the number of particles from which all cores are used")
+    parallel_from: int = option(10000, "with engine.threads = 0: the number of particles from which all cores are used")
 
 
 @dataclass

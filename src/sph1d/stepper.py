@@ -32,7 +32,7 @@ import numpy as np
 
 from sph1d.scheme import Rates, SPHScheme, StepLimit
 from sph1d.sph import step as fused
-from sph1d.sph.ghosts import MIRROR, PERIODIC
+from sph1d.sph.ghosts import PERIODIC
 from sph1d.state import ParticleState
 
 log = logging.getLogger(__name__)
@@ -211,7 +211,7 @@ def _limit(limits) -> StepLimit:
 
 
 def make_stepper(scheme: SPHScheme, integrator, n: int, path: str = "auto", threads: int = 0,
-                 parallel_from: int = 50_000, courant: float = 0.3, force_factor: float = 0.25):
+                 parallel_from: int = 10_000, courant: float = 0.3, force_factor: float = 0.25):
     """The stepper for ``engine.path`` (auto: fused where it is supported) and ``engine.threads``.
 
     threads = 0 chooses: all of numba's threads from ``parallel_from`` particles

@@ -7,7 +7,8 @@ gamma = 1.4 (the paper does not state gamma), t = 0.5.  The same deposit in
 the planar and cylindrical geometries drives the shock faster; there t_end is
 chosen so that the shock stands at about two thirds of the domain (t = 0.035
 for nu = 0, 0.3 for nu = 1).  Compared with the exact Sedov solution for the
-energy actually deposited in the particles.
+energy actually deposited in the particles.  Block time steps by default
+(the gas at rest ahead of the shock is not stepped).
 """
 
 from __future__ import annotations
@@ -36,6 +37,9 @@ def default_config(nu: int) -> Config:
     ]
     config.particles.n = 20000
     config.time.t_end = END_TIME[nu]
+    # the cold gas the shock has not reached costs nothing: 27 times faster than one global step
+    # at the paper's N = 20 000, the same solution and energy (README, Speed)
+    config.time.stepping = "block"
     config.boundaries.left = "centre" if nu > 0 else "wall"
     config.boundaries.right = "wall"
     return config

@@ -44,7 +44,7 @@ from numba import njit
 
 from sph1d.sph.ghosts import MIRROR
 from sph1d.sph.step import (
-    NOT_FINITE, NOT_ORDERED, NOT_POSITIVE, NEGATIVE_ENERGY, QE, QPL, QPR, QRHO, QU, QV, QX, SC, SE, SH, SM, SP, SR,
+    NOT_FINITE, NOT_ORDERED, NOT_POSITIVE, NEGATIVE_ENERGY, QE, QPL, QPR, QRHO, QU, QV, QX, SE, SH, SM, SP, SR,
     SRHO, SU, XH, XR, _block_density, _block_rates, _eos, _fill_fields, _fill_geometry, _fill_ghosts, _spans,
     _wall_needed, _wall_reach,
 )
