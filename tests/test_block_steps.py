@@ -30,11 +30,11 @@ def _l1_difference(a, b):
 
 
 @pytest.mark.parametrize("nu,overrides,bound", [
-    (0, [], 3e-5),                                   # measured 1.44e-5
-    (0, ["particles.spacing=equal-mass"], 7e-5),     # 3.57e-5
-    (1, [], 6e-5),                                   # 3.09e-5
-    (2, [], 1.1e-4),                                 # 5.70e-5
-    (2, ["sph.formulation=paper"], 5e-5),            # 2.54e-5
+    (0, [], 3e-5),                                   # measured 8.5e-6
+    (0, ["particles.spacing=equal-mass"], 7e-5),     # 3.42e-5
+    (1, [], 6e-5),                                   # 3.32e-5
+    (2, [], 1.1e-4),                                 # 5.64e-5
+    (2, ["sph.formulation=paper"], 5e-5),            # 2.45e-5
 ])
 def test_block_steps_agree_with_the_global_step_on_sod(nu, overrides, bound):
     n = 400 if nu == 0 else 300
@@ -48,22 +48,24 @@ def test_block_steps_agree_with_the_global_step_on_sod(nu, overrides, bound):
 
 @pytest.mark.parametrize("nu,overrides", [(0, []), (0, ["particles.spacing=equal-mass"]), (1, []), (2, [])])
 def test_block_steps_keep_total_energy_at_least_as_well_on_sod(nu, overrides):
-    """Measured imbalances (global, block): -1.4e-6, +1.2e-7; -1.9e-6, +9.6e-7; -3.5e-6, -4.1e-7; -4.2e-6, +1.3e-6."""
+    """Measured imbalances (global, block): -1.4e-6, -6.5e-7; -1.9e-6, -7.1e-7; -3.5e-6, -1.6e-6; -4.2e-6, -1.6e-6."""
     (glob, _), (block, _) = _both("sod", nu, 400 if nu == 0 else 300)
     assert abs(block.balance.energy_imbalance) <= abs(glob.balance.energy_imbalance)
 
 
-def test_block_steps_skip_gas_at_rest():
+@pytest.mark.parametrize("chunk,fraction", [(64, 0.1), (256, 0.25)])
+def test_block_steps_skip_gas_at_rest(chunk, fraction):
     """A blast in cold gas at rest: the gas the shock has not reached costs nothing.
 
-    Measured on 4000 particles (the hot ball in the first 20) to t = 0.01: the
-    block steps do 0.077 of the particle updates of the global step, the
-    densities differ by 4.1e-7 (L1, relative), the energy imbalances are
-    +5.8e-6 (global) and +5.4e-6 (block).
+    Measured on 4000 particles (the hot ball in the first 20) to t = 0.01:
+    the block steps do 0.077 (chunks of 64) and 0.195 (256, the default) of
+    the particle updates of the global step; the densities differ by 4.1e-7
+    and 4.5e-7 (L1, relative); the energy imbalances are +5.8e-6 (global),
+    +5.4e-6 (64) and -1.2e-6 (256).
     """
-    overrides = ["time.t_end=0.01", "problem.compare=none"]
+    overrides = ["time.t_end=0.01", "problem.compare=none", f"time.block_size={chunk}"]
     (glob, _), (block, _) = _both("sedov", 2, 4000, *overrides)
-    assert block.particle_steps < 0.1 * glob.particle_steps
+    assert block.particle_steps < fraction * glob.particle_steps
     assert _l1_difference(glob.final, block.final) < 1e-6
     assert abs(block.balance.energy_imbalance) <= abs(glob.balance.energy_imbalance)
 

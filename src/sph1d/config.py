@@ -110,7 +110,7 @@ class TimeSection:
     dt_min: float = option(1e-12, "smallest allowed time step, as a fraction of t_end - t_start (collapse)")
     stepping: str = option("global", "global (one time step for all particles) or block (power-of-two steps per chunk of particles)",
                            choices=("global", "block"))
-    block_size: int = option(64, "time.stepping = block: particles per chunk (each chunk has its own step)")
+    block_size: int = option(256, "time.stepping = block: particles per chunk (each chunk has its own step)")
 
 
 @dataclass

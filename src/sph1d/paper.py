@@ -153,7 +153,7 @@ def build_report(outdir: str | Path, *, scale: float = 1.0, grid_schemes=("godun
 
     def sedov_energy(results):
         result = results[-1][2]
-        return ("total-energy imbalance", "1.6 %", f"{100 * result.balance.energy_imbalance:+.2f} %")
+        return ("total-energy imbalance", "1.6 %", f"{100 * result.balance.energy_imbalance:+.2g} %")
 
     def sedov_shock(results):
         config, simulation, result = results[-1]

@@ -85,6 +85,8 @@ def _limit_to_particles(ax, values) -> None:
 def error_figure(h, errors: dict[str, Sequence[float]], *, title: str = "", ylabel: str = "L1 error of ρ"):
     """Log-log error against the spacing h, one line per method."""
     markers = ("o", "s", "^", "v", "D", "x", "+", "*")
+    from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator
+
     with style() as plt:
         fig, ax = plt.subplots(figsize=(5.0, 4.0))
         for k, (name, values) in enumerate(errors.items()):
@@ -92,6 +94,10 @@ def error_figure(h, errors: dict[str, Sequence[float]], *, title: str = "", ylab
                       color="black" if k == 0 else "0.4", label=name)
         ax.set_xlabel("h")
         ax.set_ylabel(ylabel)
+        # h spans a decade or two: a tick at every measured h (log minor labels overlap)
+        ax.xaxis.set_major_locator(FixedLocator(h))
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:.3g}"))
+        ax.xaxis.set_minor_locator(NullLocator())
         ax.legend(loc="best")
         if title:
             ax.set_title(title)

@@ -203,7 +203,7 @@ class Simulation:
         if time_cfg.stepping == "block":
             why = block_unsupported(self.scheme, time_cfg.integrator)
             if why:
-                raise ConfigError(f"time.stepping = 'block' does not support {why}")
+                raise ConfigError(f"time.stepping = 'block' does not support {why}; use time.stepping = 'global'")
             self.blocks = BlockStepper(self.scheme, self.state.n, time_cfg.courant, time_cfg.force_factor,
                                        chunk=time_cfg.block_size)
         self.initial = self.state.copy()

@@ -2,7 +2,7 @@
 
 ``time.stepping = "block"`` advances chunks of particles on their own
 power-of-two steps (second-order kick-drift-kick, neighbouring steps within
-a factor 4, slow neighbours woken when a fast one needs it), so that gas at
+a factor 2, slow neighbours woken when a fast one needs it), so that gas at
 rest, or far from where something happens, costs next to nothing.  All
 particles are synchronised at every output time (and every ``time.dt_max``),
 where the state is the same kind of state the global steps produce.
@@ -10,7 +10,7 @@ where the state is the same kind of state the global steps produce.
 :class:`BlockStepper` holds the arrays; ``advance(t0, t1)`` takes the
 particles from a synchronised state at t0 to one at t1 and returns what it
 did.  The differences from the global scheme are measured in
-``docs/engine.md`` (Sod, Woodward-Colella, Sedov).
+``docs/speed.md`` (Sod, Woodward-Colella, Sedov).
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ x in [0, 1], gamma = 1.4, rho = 1, U = 0 and P = 1000 on (0, 0.1],
 0.01 on (0.1, 0.9), 100 on [0.9, 1); reflecting walls at both ends;
 t = 0.038.  As in Zubov & Lebedev: uniformly spaced particles (spacing 1/N)
 and XSPH particle motion.  No exact solution: compared with the
-high-resolution grid reference solution.
+high-resolution grid reference solution.  Block time steps by default.
 """
 
 from __future__ import annotations
@@ -33,6 +33,9 @@ def default_config(nu: int) -> Config:
     ]
     config.particles.n = 1000
     config.time.t_end = 0.038
+    # the gas between the blasts waits for most of the run: half the time of one global step at
+    # N = 8000, the same solution (L1 difference 4e-5) and a smaller energy error (docs/speed.md)
+    config.time.stepping = "block"
     config.boundaries.left = config.boundaries.right = "wall"
     config.sph.xsph = 0.5
     return config

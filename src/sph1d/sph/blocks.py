@@ -1,6 +1,6 @@
 """Individual time steps: chunks of particles on their own power-of-two steps (kick-drift-kick).
 
-The particles are cut into chunks of ``chunk`` neighbours (``time.block_size``, CHUNK = 64 by default).  A top step of
+The particles are cut into chunks of ``chunk`` neighbours (``time.block_size``, 256 by default).  A top step of
 length Delta (to the next output time) is 2**LEVELS ticks; a chunk on level
 l takes steps of Delta / 2**l, i.e. 2**(LEVELS - l) ticks, that start on a
 multiple of their length.  Every chunk follows the leapfrog of
@@ -21,10 +21,11 @@ neighbours their rates depend on (the density of the neighbours, and their
 neighbours' positions) are computed: gas at rest on a long step costs
 nothing until something reaches it.
 
-Neighbouring chunks may differ by at most a factor ``RATIO`` = 4 in step
-(Saitoh & Makino 2009, ApJ 697, L99): a chunk's level is at least its
-neighbours' minus 2, and when a chunk refines, a neighbour on a step more
-than 4 times longer is woken: its step is cut to end at the next tick its
+Neighbouring chunks may differ by at most a factor ``RATIO`` = 2 in step
+(Saitoh & Makino 2009, ApJ 697, L99, use 4; with 4 the Sedov energy error
+was 50 times the global step's, with 2 it is below it): a chunk's level is
+at least its neighbours' minus 1, and when a chunk refines, a neighbour on a
+step more than 2 times longer is woken: its step is cut to end at the next tick its
 allowed level reaches, with its opening kick corrected to the shorter step
 (and its drift re-based at the present position), as Durier & Dalla Vecchia
 (2012, MNRAS 419, 465) found necessary for blast waves.
@@ -49,7 +50,7 @@ from sph1d.sph.step import (
     _wall_needed, _wall_reach,
 )
 
-CHUNK = 64  # particles per chunk
+CHUNK = 256  # particles per chunk (fewer: more chunk edges, where the energy error arises)
 LEVELS = 40  # a top step is 2**LEVELS ticks: the finest step is Delta / 2**40
 RATIO = 2  # largest ratio of the steps of neighbouring chunks
 SPREAD = 1  # the same in levels: log2(RATIO)
