@@ -42,3 +42,17 @@ def test_old_directories_are_pruned(tmp_path):
     _cache._prune(current)
     assert current.exists() and recent.exists() and other.exists()
     assert not old.exists()
+
+
+def test_the_first_run_says_it_compiles(tmp_path, monkeypatch, capsys):
+    from sph1d.cli import main
+
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path))
+    assert _cache.nothing_compiled()
+    assert main(["list"]) == 0
+    assert "compiling" not in capsys.readouterr().err  # list runs nothing compiled
+    main(["run", "sod", "-n", "10", "--no-plot", "-q", "-o", str(tmp_path / "out"), "--set", "problem.compare=none"])
+    assert "first run of this version: compiling" in capsys.readouterr().err
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "f.nbi").write_bytes(b"")
+    assert not _cache.nothing_compiled()

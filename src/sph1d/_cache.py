@@ -77,6 +77,14 @@ def configure() -> Path | None:
     return path
 
 
+def nothing_compiled() -> bool:
+    """True if this version's cache holds no compiled code yet (the next run compiles, once)."""
+    import numba
+
+    root = numba.config.CACHE_DIR
+    return bool(root) and not any(Path(root).rglob("*.nbi"))
+
+
 def _prune(current: Path) -> None:
     """Remove sibling cache directories of sph1d unused for KEEP_DAYS days."""
     cutoff = time.time() - KEEP_DAYS * 86400.0

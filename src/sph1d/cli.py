@@ -18,6 +18,7 @@ import logging
 import sys
 from pathlib import Path
 
+from sph1d._cache import nothing_compiled
 from sph1d._version import __version__
 from sph1d.config import ConfigError, to_toml
 from sph1d.problems import PROBLEMS, default_config, load_config, parameter_docs
@@ -102,6 +103,9 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``sph1d`` command."""
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s: %(message)s")
+    if args.command in COMPILING and nothing_compiled():
+        print("sph1d: first run of this version: compiling the SPH loops (once, about a minute) ...",
+              file=sys.stderr, flush=True)
     try:
         return COMMANDS[args.command](args)
     except ConfigError as err:
@@ -305,6 +309,7 @@ COMMANDS = {
     "paper": cmd_paper,
     "reference": cmd_reference,
 }
+COMPILING = ("run", "converge", "paper", "reference")  # the commands that run compiled loops
 
 
 if __name__ == "__main__":
