@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sph1d._cache import nothing_compiled
 from sph1d.analysis import l1_norm, practical_orders, smoothed
 from sph1d.comparison import ExactComparison, Profile, ReferenceComparison, comparison_for
 from sph1d.config import Config, ConfigError, apply_overrides
@@ -95,11 +96,15 @@ def convergence_study(config: Config, *, n0: int, levels: int, against: str = "a
                       grid_schemes: tuple[str, ...] = (), workers: int | None = None) -> ConvergenceResult:
     """Run ``config`` at N_k = n0 2^(k-1) and measure L1(rho) against one reference."""
     ns = resolutions(n0, levels)
+    cold = nothing_compiled()  # before the reference compiles anything
     comparison, profile = _reference(config, against, ns[-1])
     configs = [apply_overrides(config, [f"particles.n={n}", "problem.compare=none"]) for n in ns]
     workers = workers or min(len(ns), os.cpu_count() or 1)
+    # with nothing compiled yet, the two smallest runs compile here once instead of in every worker
+    # (the smallest alone may be a single chunk of block steps, which leaves functions uncompiled)
+    first = [run_one(c) for c in configs[:2]] if cold else []
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        runs = list(pool.map(run_one, configs[::-1]))[::-1]  # the longest first
+        runs = first + list(pool.map(run_one, configs[len(first):][::-1]))[::-1]  # the longest first
     errors = [density_error(run.final, profile, config, run.ends) for run in runs]
     width = config.geometry.r_max - config.geometry.r_min
     result = ConvergenceResult(
