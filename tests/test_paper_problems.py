@@ -48,7 +48,8 @@ def test_noh(nu, l1_bound, spacings, plateau):
 
 def test_sedov_in_a_smaller_sphere():
     """The paper's deposit (1e7 in r < 0.1, 10 particles there) in r < 5, to t = 0.1:
-    measured L1 8.65e-2, energy imbalance 1.6e-4, shock within 1.4 spacings."""
+    measured with block steps (the default) L1 8.58e-2, energy imbalance 6.6e-5, shock within
+    0.4 spacings (with one global step 8.65e-2, 1.6e-4, 1.4 spacings)."""
     config, result, profile, l1 = _run("sedov", 2, 500, [
         "geometry.r_max=5.0", "time.t_end=0.1",
         "initial.regions=[{r_max=0.1, density=1.0, specific_internal_energy=1e7}, "
