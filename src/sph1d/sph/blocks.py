@@ -46,8 +46,8 @@ from numba import njit
 from sph1d.sph.ghosts import MIRROR
 from sph1d.sph.step import (
     NOT_FINITE, NOT_ORDERED, NOT_POSITIVE, NEGATIVE_ENERGY, QE, QPL, QPR, QRHO, QU, QV, QX, SE, SH, SM, SP, SR,
-    SRHO, SU, XH, XR, _block_density, _block_rates, _eos, _fill_fields, _fill_geometry, _fill_ghosts, _spans,
-    _wall_needed, _wall_reach,
+    SRHO, SU, XR, _block_density, _block_rates, _eos, _fill_fields, _fill_geometry, _fill_ghosts, _own_reach_within,
+    _spans, _wall_needed, _wall_reach,
 )
 
 CHUNK = 256  # particles per chunk (fewer: more chunk edges, where the energy error arises)
@@ -99,39 +99,6 @@ def _chunk_range(c, n, chunk):
 
 
 @njit(cache=True, error_model="numpy")
-def _own_reach_within(X, reach, lo, hi, rlo, rhi, nx):
-    """reach[x] (sph.step._own_reach) for x in lo..hi-1, looking only at rlo..rhi-1.
-
-    Returns (largest reach, True if some walk stopped at rlo > 0 or rhi < nx,
-    where the computed positions end, with the particle there still in reach).
-    """
-    r = X[XR]
-    best = 0
-    touched = False
-    j = lo
-    k = lo
-    for x in range(lo, hi):
-        two_h = 2.0 * X[XH, x]
-        rx = r[x]
-        if j > x:
-            j = x
-        while j > rlo and rx - r[j - 1] < two_h:
-            j -= 1
-        while j < x and not (rx - r[j] < two_h):
-            j += 1
-        if k < x:
-            k = x
-        while k < rhi - 1 and r[k + 1] - rx < two_h:
-            k += 1
-        while k > x and not (r[k] - rx < two_h):
-            k -= 1
-        touched |= (j == rlo and rlo > 0 and rx - r[rlo] < two_h) or (k == rhi - 1 and rhi < nx and r[rhi - 1] - rx < two_h)
-        reach[x] = max(x - j, k - x)
-        best = max(best, reach[x])
-    return best, touched
-
-
-@njit(cache=True, error_model="numpy")
 def _offsets_within(reach, lo, hi, g, rlo, rhi):
     k = 0
     for x in range(max(rlo, lo - g), min(rhi, hi + g)):
@@ -158,6 +125,22 @@ def predict(tau, dtick, S, Q, H, D, C, E, c, n, chunk, active):
 
 
 @njit(cache=True, error_model="numpy")
+def _opening_kick(S, Q, H, D, lo, hi, half, since, position_now):
+    """u_half = u + half du, e_half = e + half de for lo..hi-1; the drift re-based at the present position.
+
+    The present position is S[SR] if ``position_now``, else the drift's
+    D[DR] + since D[DV]; the drift velocity is u_half plus the XSPH term.
+    """
+    for i in range(lo, hi):
+        r_now = S[SR, i] if position_now else D[DR, i] + since * D[DV, i]
+        u_half = S[SU, i] + half * Q[QU, i]
+        H[0, i] = u_half
+        H[1, i] = S[SE, i] + half * Q[QE, i]
+        D[DR, i] = r_now
+        D[DV, i] = u_half + Q[QX, i]
+
+
+@njit(cache=True, error_model="numpy")
 def open_step(tau, dtick, S, Q, H, D, C, c, level, n, chunk, position_now):
     """Start chunk c on a step of ``level`` at tick tau: opening kick, drift from the position now.
 
@@ -168,13 +151,7 @@ def open_step(tau, dtick, S, Q, H, D, C, c, level, n, chunk, position_now):
     length = ticks(level)
     half = 0.5 * (length * dtick)
     since = (tau - C[CTB, c]) * dtick
-    for i in range(lo, hi):
-        r_now = S[SR, i] if position_now else D[DR, i] + since * D[DV, i]
-        u_half = S[SU, i] + half * Q[QU, i]
-        H[0, i] = u_half
-        H[1, i] = S[SE, i] + half * Q[QE, i]
-        D[DR, i] = r_now
-        D[DV, i] = u_half + Q[QX, i]
+    _opening_kick(S, Q, H, D, lo, hi, half, since, position_now)
     C[CT0, c] = tau
     C[CTB, c] = tau
     C[CT1, c] = tau + length
@@ -195,13 +172,7 @@ def _wake(tau, dtick, S, Q, H, D, C, c, level, n, chunk):
     lo, hi = _chunk_range(c, n, chunk)
     half = 0.5 * ((end - C[CT0, c]) * dtick)
     since = (tau - C[CTB, c]) * dtick
-    for i in range(lo, hi):
-        r_now = D[DR, i] + since * D[DV, i]
-        u_half = S[SU, i] + half * Q[QU, i]
-        H[0, i] = u_half
-        H[1, i] = S[SE, i] + half * Q[QE, i]
-        D[DR, i] = r_now
-        D[DV, i] = u_half + Q[QX, i]
+    _opening_kick(S, Q, H, D, lo, hi, half, since, False)
     C[CTB, c] = tau
     C[CT1, c] = end
     C[CLEV, c] = level

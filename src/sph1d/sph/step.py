@@ -688,33 +688,43 @@ def _wall_needed(r, h, x_wall, from_left, reach, lo, hi):
 
 
 @njit(cache=True, error_model="numpy")
-def _own_reach(X, reach, lo, hi, nx):
-    """reach[x] for x in lo..hi-1: the largest index distance to a particle within 2 h_x of x.
+def _own_reach_within(X, reach, lo, hi, rlo, rhi, nx):
+    """reach[x] for x in lo..hi-1: the largest index distance to a particle within 2 h_x of x,
+    looking only at rlo..rhi-1.
 
-    Returns the largest of them.
+    Returns (largest reach, True if some walk stopped at rlo > 0 or rhi < nx,
+    where the computed positions end, with the particle there still in reach).
     """
     r = X[XR]
+    best = 0
+    touched = False
     j = lo
     k = lo
-    best = 0
     for x in range(lo, hi):
         two_h = 2.0 * X[XH, x]
         rx = r[x]
         if j > x:
             j = x
-        while j > 0 and rx - r[j - 1] < two_h:
+        while j > rlo and rx - r[j - 1] < two_h:
             j -= 1
         while j < x and not (rx - r[j] < two_h):
             j += 1
         if k < x:
             k = x
-        while k < nx - 1 and r[k + 1] - rx < two_h:
+        while k < rhi - 1 and r[k + 1] - rx < two_h:
             k += 1
         while k > x and not (r[k] - rx < two_h):
             k -= 1
+        touched |= (j == rlo and rlo > 0 and rx - r[rlo] < two_h) or (k == rhi - 1 and rhi < nx and r[rhi - 1] - rx < two_h)
         reach[x] = max(x - j, k - x)
         best = max(best, reach[x])
-    return best
+    return best, touched
+
+
+@njit(cache=True, error_model="numpy")
+def _own_reach(X, reach, lo, hi, nx):
+    """reach[x] for x in lo..hi-1 over all of X; returns the largest of them."""
+    return _own_reach_within(X, reach, lo, hi, 0, nx, nx)[0]
 
 
 @njit(cache=True, error_model="numpy")
