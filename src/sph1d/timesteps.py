@@ -15,7 +15,6 @@ did.  The differences from the global scheme are measured in
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -166,7 +165,7 @@ class BlockStepper:
                     right.ghosts, right.position(t), right.velocity(t),
                     eos.code, eos.params(t), self.courant, self.force_factor, self.ring, self.chunk,
                 )
-                if status != 1:  # GROW
+                if status != blocks.GROW:
                     break
                 self._allocate(int(max(self.out[5], self.out[6]) * 1.5) + 16)
             out = self.out
@@ -185,7 +184,6 @@ class BlockStepper:
             tau = int(out[0])
         return Advance(work_left, work_right, substeps, particle_steps, finest)
 
-    
     def _advance_in_batches(self, t0, t1, tau, end, dtick, delta, dt_floor, finest, on_substep) -> Advance:
         """advance() in batches of BATCH substeps (walls, centre, free ends; an EOS without c(t))."""
         scheme = self.scheme
@@ -213,7 +211,7 @@ class BlockStepper:
                 self.ring = int(acc[6])
             last = int(acc[0])
             t = t1 if last == end else t0 + last * dtick
-            if status == 1:  # GROW: more room for ghosts, then this substep again
+            if status == blocks.GROW:  # more room for ghosts, then this substep again
                 self._allocate(int(max(self.out[5], self.out[6]) * 1.5) + 16)
                 tau = last
                 continue
@@ -224,9 +222,3 @@ class BlockStepper:
             if last == end:
                 return Advance(work_left, work_right, substeps, particle_steps, finest)
             tau = int(self.out[0])
-
-
-def block_step_limit(delta: float) -> float:
-    """The finest step block steps can take within a top step of length delta."""
-    return delta / math.ldexp(1.0, blocks.LEVELS)
-

@@ -45,8 +45,8 @@ from numba import njit
 
 from sph1d.sph.ghosts import MIRROR
 from sph1d.sph.step import (
-    NOT_FINITE, NOT_ORDERED, NOT_POSITIVE, NEGATIVE_ENERGY, QE, QPL, QPR, QRHO, QU, QV, QX, SE, SH, SM, SP, SR,
-    SRHO, SU, XR, _block_density, _block_rates, _eos, _fill_fields, _fill_geometry, _fill_ghosts, _own_reach_within,
+    GROW, NOT_FINITE, NOT_ORDERED, NOT_POSITIVE, NEGATIVE_ENERGY, OK, QE, QPL, QPR, QRHO, QU, QV, QX, SE, SH, SM, SP,
+    SR, SRHO, SU, SUSPECT, WALL_TOO_CLOSE, XR, _block_density, _block_rates, _eos, _fill_fields, _fill_geometry, _fill_ghosts, _own_reach_within,
     _spans, _wall_needed, _wall_reach,
 )
 
@@ -59,10 +59,8 @@ CT0, CT1, CTB, CLEV = range(4)  # step start, step end, drift base (ticks), leve
 # rows of the per-particle scratch D
 DR, DV = range(2)  # position at the drift base tick, drift velocity u_half + drift
 # what block_substep returns
-OK = 0
-SUSPECT = 2
+# (and OK, GROW, SUSPECT, WALL_TOO_CLOSE of sph.step)
 COLLAPSE = 4  # a time step below dt_floor (out[2] = the particle)
-WALL_TOO_CLOSE = 3
 
 
 @njit(cache=True, error_model="numpy")
@@ -269,7 +267,7 @@ def block_substep(
         out[6] = n_right
         nx = n_left + n + n_right
         if nx > X.shape[1]:
-            return 1  # GROW
+            return GROW
         if nu > 0 and n_left > 0 and 2.0 * x_left - r[n_left - 1] <= 0.0:
             return WALL_TOO_CLOSE
         # the geometry of the rings in X, and the reach of every particle in them
