@@ -49,8 +49,12 @@ def profile_figure(
         rows = 1 if len(panels) <= 2 else 2
         cols = 2 if len(panels) > 1 else 1
         fig, axes = plt.subplots(rows, cols, figsize=(8.0, 3.3 * rows), squeeze=False)
+        # the solutions at several times are all solid black: one legend entry for them
+        reference_labels = [name.split(", t = ")[0] for _, name in references]
+        reference_labels = [lab if lab not in reference_labels[:k] else "_nolegend_"
+                            for k, lab in enumerate(reference_labels)]
         for ax, (long, short, label) in zip(axes.flat, panels):
-            for profile, name in references:
+            for (profile, _), name in zip(references, reference_labels):
                 ax.plot(profile.position, getattr(profile, long), "-", color="black", lw=1.0, label=name)
             for k, (state, name) in enumerate(states):
                 ax.plot(state.r, getattr(state, short), linestyle=LINE_STYLES[k % len(LINE_STYLES)],
