@@ -1,6 +1,7 @@
 """Bad input fails before the run with a message naming the field and value;
 a run that goes bad stops saying which particle, where and when, and keeps its snapshots."""
 
+import numba
 import numpy as np
 import pytest
 
@@ -26,6 +27,9 @@ from sph1d.simulation import SimulationError
     (["particles.n=1.5"], "particles.n = 1.5: expected an integer"),
     (["bogus.key=1"], r"unknown section \[bogus\]"),
     (["problem.energy=3"], "unknown key.*problem.energy"),
+    (["engine.threads=-1"], "engine.threads = -1 must be >= 0"),
+    ([f"engine.threads={numba.config.NUMBA_NUM_THREADS + 1}"],
+     f"engine.threads = {numba.config.NUMBA_NUM_THREADS + 1}: at most {numba.config.NUMBA_NUM_THREADS} here"),
 ])
 def test_bad_config_names_field_and_value(overrides, message):
     with pytest.raises(ConfigError, match=message):

@@ -6,6 +6,7 @@ of two of the output interval, and neighbours are predicted); the bounds
 below are the measured differences (in the comments) with a margin.
 """
 
+import numba
 import numpy as np
 import pytest
 
@@ -81,3 +82,38 @@ def test_block_steps_need_the_leapfrog_and_summation_density():
     for unsupported in ("time.integrator=euler", "sph.density=continuity"):
         with pytest.raises(ConfigError, match="block"):
             sph1d.Simulation(sph1d.load_config("sod", n=100, overrides=["time.stepping=block", unsupported]))
+
+
+def _final(problem, nu, n, *overrides):
+    config = sph1d.load_config(problem, nu=nu, n=n, overrides=["time.stepping=block", "problem.compare=none",
+                                                              *overrides])
+    simulation = sph1d.Simulation(config)
+    return simulation, simulation.run()
+
+
+@pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two threads")
+@pytest.mark.parametrize("problem,nu,n,overrides", [
+    ("sedov", 2, 4000, ["time.t_end=0.01"]),                              # the shock's chunks and the hot centre
+    ("sedov", 2, 4000, ["time.t_end=0.01", "sph.formulation=paper"]),
+    ("sod", 1, 600, ["time.block_size=64"]),
+    ("blast", 0, 1000, ["time.t_end=0.01", "time.block_size=64"]),       # walls: ghost work summed in order
+])
+def test_threaded_block_steps_give_the_serial_numbers_bit_for_bit(problem, nu, n, overrides):
+    """The chunks' densities and rates side by side on two threads: every number as on one thread."""
+    serial, one = _final(problem, nu, n, "engine.threads=1", *overrides)
+    threaded, two = _final(problem, nu, n, "engine.threads=2", *overrides)
+    assert serial.blocks.threads == 1 and threaded.blocks.threads == 2
+    for name in ("r", "u", "e", "rho", "p", "h"):
+        assert np.array_equal(getattr(one.final, name), getattr(two.final, name)), name
+    assert one.particle_steps == two.particle_steps
+    assert one.balance.energy_imbalance == two.balance.energy_imbalance
+
+
+def test_block_steps_use_all_cores_from_parallel_from_particles():
+    def threads(*overrides):
+        config = sph1d.load_config("sedov", n=400, overrides=["problem.compare=none", *overrides])
+        return sph1d.Simulation(config).blocks.threads
+
+    assert threads() == 1  # 400 < engine.parallel_from
+    assert threads("engine.parallel_from=400") == numba.config.NUMBA_NUM_THREADS
+    assert threads("engine.threads=1", "engine.parallel_from=10") == 1

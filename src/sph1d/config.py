@@ -137,7 +137,7 @@ class EngineSection:
 
     path: str = option("auto", "auto (fused where supported), fused (one compiled call per step) or plain (the reference path)",
                        choices=("auto", "fused", "plain"))
-    threads: int = option(0, "threads of the fused step: 0 = all cores from engine.parallel_from particles up, else this many")
+    threads: int = option(0, "threads of the fused step and the block steps: 0 = all cores from engine.parallel_from particles up, else this many")
     parallel_from: int = option(10000, "with engine.threads = 0: the number of particles from which all cores are used")
 
 
@@ -336,6 +336,12 @@ def validate(config: Config) -> None:
         need(value >= 0.0 and math.isfinite(value), f"sph.{name} = {value!r} must be >= 0")
     need(s.axis_factor > 0.0, f"sph.axis_factor = {s.axis_factor!r} must be > 0")
     need(config.engine.threads >= 0, f"engine.threads = {config.engine.threads!r} must be >= 0 (0: automatic)")
+    if config.engine.threads > 1:
+        import numba  # only here: listing and showing configs need no compiler
+
+        most = numba.config.NUMBA_NUM_THREADS
+        need(config.engine.threads <= most, f"engine.threads = {config.engine.threads!r}: at most {most} here "
+                                            "(numba's NUMBA_NUM_THREADS)")
     need(config.engine.parallel_from >= 1, f"engine.parallel_from = {config.engine.parallel_from!r} must be >= 1")
     _validate_regions(config)
     # boundaries

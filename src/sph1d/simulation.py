@@ -34,7 +34,7 @@ from sph1d.integrators import INTEGRATORS
 from sph1d.problems import check, get_problem
 from sph1d.scheme import SPHScheme
 from sph1d.state import ParticleState
-from sph1d.stepper import make_stepper
+from sph1d.stepper import make_stepper, thread_count
 from sph1d.timesteps import BlockError, BlockStepper, block_unsupported
 
 log = logging.getLogger(__name__)
@@ -205,7 +205,8 @@ class Simulation:
             if why:
                 raise ConfigError(f"time.stepping = 'block' does not support {why}; use time.stepping = 'global'")
             self.blocks = BlockStepper(self.scheme, self.state.n, time_cfg.courant, time_cfg.force_factor,
-                                       chunk=time_cfg.block_size)
+                                       chunk=time_cfg.block_size,
+                                       threads=thread_count(engine.threads, self.state.n, engine.parallel_from))
         self.initial = self.state.copy()
         self._check(self.state, 0)
 

@@ -227,6 +227,12 @@ def make_stepper(scheme: SPHScheme, integrator, n: int, path: str = "auto", thre
             raise ValueError(f"engine.path = 'fused' does not support {why}")
         log.debug("plain steps: the fused path does not support %s", why)
         return PlainStepper(scheme, integrator)
+    return FusedStepper(scheme, integrator.name, n, threads=thread_count(threads, n, parallel_from)).configure(
+        courant, force_factor)
+
+
+def thread_count(threads: int, n: int, parallel_from: int) -> int:
+    """``engine.threads`` resolved: 0 means all of numba's threads from ``parallel_from`` particles up, else one."""
     if threads == 0:
-        threads = numba.config.NUMBA_NUM_THREADS if n >= parallel_from else 1
-    return FusedStepper(scheme, integrator.name, n, threads=threads).configure(courant, force_factor)
+        return numba.config.NUMBA_NUM_THREADS if n >= parallel_from else 1
+    return threads

@@ -98,8 +98,9 @@ def convergence_study(config: Config, *, n0: int, levels: int, against: str = "a
     ns = resolutions(n0, levels)
     cold = nothing_compiled()  # before the reference compiles anything
     comparison, profile = _reference(config, against, ns[-1])
-    configs = [apply_overrides(config, [f"particles.n={n}", "problem.compare=none"]) for n in ns]
     workers = workers or min(len(ns), os.cpu_count() or 1)
+    shared = ["engine.threads=1"] if workers > 1 and config.engine.threads == 0 else []  # the runs share the cores
+    configs = [apply_overrides(config, [f"particles.n={n}", "problem.compare=none", *shared]) for n in ns]
     # with nothing compiled yet, the two smallest runs compile here once instead of in every worker
     # (the smallest alone may be a single chunk of block steps, which leaves functions uncompiled)
     first = [run_one(c) for c in configs[:2]] if cold else []

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from sph1d.scheme import Rates, SPHScheme
@@ -65,7 +66,7 @@ class BlockStepper:
     name = "block"
 
     def __init__(self, scheme: SPHScheme, n: int, courant: float, force_factor: float, vector: bool = True,
-                 chunk: int = blocks.CHUNK):
+                 chunk: int = blocks.CHUNK, threads: int = 1):
         why = block_unsupported(scheme, "leapfrog")
         if why:
             raise ValueError(f"block time steps do not support {why}")
@@ -77,6 +78,11 @@ class BlockStepper:
         if chunk < 1:
             raise ValueError(f"time.block_size = {chunk!r} must be >= 1")
         self.chunk = int(chunk)
+        self.threads = int(threads)
+        if self.threads > 1:  # the chunks' densities and rates side by side
+            self._substep, self._run = blocks.block_substep_parallel, blocks.block_run_parallel
+        else:
+            self._substep, self._run = blocks.block_substep, blocks.block_run
         nc = (n + self.chunk - 1) // self.chunk
         self.S = np.zeros((fused.NS, n))
         self.Q = np.zeros((fused.NQ, n))
@@ -147,6 +153,8 @@ class BlockStepper:
             raise BlockError("collapse", t0, c * self.chunk, self.state(t0))
         end = 1 << blocks.LEVELS
         tau = int(self.C[blocks.CT1].min())
+        if self.threads > 1:
+            numba.set_num_threads(self.threads)
         work_left = work_right = 0.0
         substeps = particle_steps = 0
         previous = 0
@@ -156,7 +164,7 @@ class BlockStepper:
         while True:
             t = t1 if tau == end else t0 + tau * dtick
             while True:
-                status = blocks.block_substep(
+                status = self._substep(
                     tau, dtick, delta, dt_floor, self.S, self.Q, self.H, self.D, self.C, self.E, self.QE,
                     self.X, self.reach, self.levels, self.marks, self.out,
                     scheme.nu, scheme.kernel, scheme.formulation, self.vector, scheme.h_factor * 2.0,
@@ -193,7 +201,7 @@ class BlockStepper:
         substeps = particle_steps = 0
         previous = 0
         while True:
-            status = blocks.block_run(
+            status = self._run(
                 BATCH, tau, end, dtick, delta, dt_floor, self.S, self.Q, self.H, self.D, self.C, self.E, self.QE,
                 self.X, self.reach, self.levels, self.marks, self.out, acc,
                 scheme.nu, scheme.kernel, scheme.formulation, self.vector, scheme.h_factor * 2.0,

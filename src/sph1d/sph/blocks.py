@@ -31,7 +31,12 @@ allowed level reaches, with its opening kick corrected to the shorter step
 (2012, MNRAS 419, 465) found necessary for blast waves.
 
 The rates, densities, ghosts and checks are the compiled stages of
-:mod:`sph1d.sph.step` on the index ranges of the rings.  The rings are
+:mod:`sph1d.sph.step` on the index ranges of the rings.  With threads
+(``block_substep_parallel``, ``block_run_parallel``) the densities of the
+ring chunks, then the rates and closing kicks of the active chunks, run
+side by side, each chunk writing only its own entries; what is summed over
+chunks is summed afterwards in chunk order, so the numbers are those of
+the serial functions bit for bit.  The rings are
 assumed to contain every particle that reaches into them (the reach of the
 particles in the rings is checked, and the rings widened until it fits).
 """
@@ -41,13 +46,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from sph1d.sph.ghosts import MIRROR
 from sph1d.sph.step import (
-    GROW, NOT_FINITE, NOT_ORDERED, NOT_POSITIVE, NEGATIVE_ENERGY, OK, QE, QPL, QPR, QRHO, QU, QV, QX, SE, SH, SM, SP,
-    SR, SRHO, SU, SUSPECT, WALL_TOO_CLOSE, XR, _block_density, _block_rates, _eos, _fill_fields, _fill_geometry, _fill_ghosts, _own_reach_within,
-    _spans, _wall_needed, _wall_reach,
+    GROW, NEGATIVE_ENERGY, NOT_FINITE, NOT_ORDERED, NOT_POSITIVE, OK, QE, QPL, QPR, QRHO, QU, QV, QX, SE, SH, SM, SP, SR,
+    SRHO, SU, SUSPECT, WALL_TOO_CLOSE, XR, _block_density, _block_rates, _compiled, _eos, _fill_fields, _fill_geometry,
+    _fill_ghosts, _own_reach_within, _spans, _wall_needed, _wall_reach,
 )
 
 CHUNK = 256  # particles per chunk (fewer: more chunk edges, where the energy error arises)
@@ -198,8 +203,7 @@ def wake_neighbours(tau, dtick, S, Q, H, D, C, first, n, chunk):
     return woken
 
 
-@njit(cache=True, error_model="numpy")
-def block_substep(
+def _block_substep(
     tau, dtick, delta, dt_floor, S, Q, H, D, C, E, QN, X, reach, levels, marks, out,
     nu, kind, formulation, vector, hf2, alpha, beta, eta, axis_factor, xsph, uses_energy,
     left_kind, left_centre, x_left, u_left, right_kind, x_right, u_right,
@@ -299,70 +303,52 @@ def block_substep(
             break
         ring += 1  # some particle reaches farther than the rings: widen them and start again
     out[7] = ring
-    # -- density, EOS and the fields in X, on the density ring (and the active chunks)
+    # -- density, EOS and the fields in X, on the density ring (and the active chunks), the chunks side by side
+    tasks = np.empty((3, nc), dtype=np.int64)  # the work of one thread: chunk, first particle, end
+    count = 0
     for c in range(nc):
         if 1 <= marks[c] <= 2:
             lo, hi = _chunk_range(c, n, chunk)
             if marks[c] == 2:
                 # only the particles within g of an active one: the others' densities are not read
                 lo, hi = _near_active(marks, c, n, chunk, g, ring)
-                if hi <= lo:
-                    continue
-            rlo, rhi = _run_bounds(marks, c, n, chunk, n_left, nx, 3)
-            k_max = _offsets_within(reach, lo + n_left, hi + n_left, g, rlo, rhi)
-            spans = np.empty((2, 2 * k_max + 1), dtype=np.int64)
-            _spans(X, reach, lo + n_left, hi + n_left, k_max, nx, spans)
-            _block_density(X, E, spans, nx, n_left, n, lo, hi, k_max, nu, kind, formulation, axis_factor, vector)
-            _eos(eos_code, eos_params, uses_energy, E, lo, hi)
-            _fill_fields(X, E, n_left, lo, hi)
+            if hi > lo:
+                tasks[0, count], tasks[1, count], tasks[2, count] = c, lo, hi
+                count += 1
+    for p in prange(count):
+        _chunk_density(tasks[0, p], tasks[1, p], tasks[2, p], X, E, reach, marks, g, n, chunk, n_left, nx, nu, kind,
+                       formulation, axis_factor, vector, eos_code, eos_params, uses_energy)
     if n_left or n_right:
         _fill_ghosts(X, E, nu, n, n_left, n_right, left_kind, x_left, u_left, right_kind, x_right, u_right)
-    # -- rates, closing kick, EOS, the next level of each active chunk
+    # -- rates, closing kick, EOS and checks of the active chunks side by side, then summed in order
+    count = 0
+    for c in range(nc):
+        if marks[c] == 1:
+            lo, hi = _chunk_range(c, n, chunk)
+            tasks[0, count], tasks[1, count], tasks[2, count] = c, lo, hi
+            count += 1
+    sums = np.empty((2, count))  # the work of the wall forces on each active chunk
+    flags = np.empty(count, dtype=np.int64)  # its failed checks
+    wanted = np.empty(count)  # the smallest step its particles ask for
+    where = np.empty(count, dtype=np.int64)  # the particle that asks for it
+    for p in prange(count):
+        _chunk_close(p, tasks[0, p], tasks[1, p], tasks[2, p], S, Q, H, C, E, QN, X, reach, marks, sums, flags, wanted,
+                     where, g, n, chunk, n_left, nx, dtick, nu, kind, formulation, alpha, beta, eta, axis_factor, xsph,
+                     uses_energy, vector, eos_code, eos_params, courant, force_factor)
     work_left = 0.0
     work_right = 0.0
     active = 0
     bad = 0
     collapse = -1
-    for c in range(nc):
-        if marks[c] != 1:
-            continue
-        lo, hi = _chunk_range(c, n, chunk)
-        active += hi - lo
-        rlo, rhi = _run_bounds(marks, c, n, chunk, n_left, nx, 3)
-        k_max = _offsets_within(reach, lo + n_left, hi + n_left, g, rlo, rhi)
-        spans = np.empty((2, 2 * k_max + 1), dtype=np.int64)
-        _spans(X, reach, lo + n_left, hi + n_left, k_max, nx, spans)
-        _block_rates(X, QN, spans, nx, n_left, n, lo, hi, k_max, nu, kind, formulation, alpha, beta, eta, axis_factor,
-                     xsph, uses_energy, vector)
-        half = 0.5 * ((C[CT1, c] - C[CT0, c]) * dtick)
-        dt_want = np.inf
-        at = lo
-        for i in range(lo, hi):
-            work_left += half * (Q[QPL, i] + QN[QPL, i])
-            work_right += half * (Q[QPR, i] + QN[QPR, i])
-            S[SR, i] = E[SR, i]
-            S[SU, i] = H[0, i] + half * QN[QU, i]
-            S[SE, i] = H[1, i] + half * QN[QE, i]
-            S[SRHO, i] = E[SRHO, i]
-            S[SH, i] = E[SH, i]
-            for row in range(QN.shape[0]):
-                Q[row, i] = QN[row, i]
-        _eos(eos_code, eos_params, uses_energy, S, lo, hi)
-        for i in range(lo, hi):
-            want = _dt_want(S, Q, i, courant, force_factor)
-            if want < dt_want:
-                dt_want = want
-                at = i
-            total = S[SR, i] + S[SU, i] + S[SRHO, i] + S[SE, i] + S[SP, i]
-            if not (total - total == 0.0):
-                bad |= NOT_FINITE
-            if not (S[SRHO, i] > 0.0):
-                bad |= NOT_POSITIVE
-            if uses_energy and S[SE, i] < 0.0:
-                bad |= NEGATIVE_ENERGY
-        if dt_want < dt_floor and collapse < 0:
-            collapse = at
-        level = level_for(dt_want, delta)
+    for p in range(count):  # in chunk order
+        c = tasks[0, p]
+        active += tasks[2, p] - tasks[1, p]
+        work_left += sums[0, p]
+        work_right += sums[1, p]
+        bad |= flags[p]
+        if wanted[p] < dt_floor and collapse < 0:
+            collapse = where[p]
+        level = level_for(wanted[p], delta)
         for nb in (c - 1, c + 1):
             if 0 <= nb < nc and marks[nb] != 1:
                 level = max(level, C[CLEV, nb] - SPREAD)
@@ -414,6 +400,70 @@ def block_substep(
     out[0] = next_tick
     out[8] = finest
     return SUSPECT if bad else OK
+
+
+@njit(cache=True, error_model="numpy")
+def _chunk_density(c, lo, hi, X, E, reach, marks, g, n, chunk, n_left, nx, nu, kind, formulation, axis_factor, vector,
+                   eos_code, eos_params, uses_energy):
+    """Summation density, EOS and the fields in X of particles lo..hi-1 of chunk c (writes only their entries)."""
+    rlo, rhi = _run_bounds(marks, c, n, chunk, n_left, nx, 3)
+    k_max = _offsets_within(reach, lo + n_left, hi + n_left, g, rlo, rhi)
+    spans = np.empty((2, 2 * k_max + 1), dtype=np.int64)
+    _spans(X, reach, lo + n_left, hi + n_left, k_max, nx, spans)
+    _block_density(X, E, spans, nx, n_left, n, lo, hi, k_max, nu, kind, formulation, axis_factor, vector)
+    _eos(eos_code, eos_params, uses_energy, E, lo, hi)
+    _fill_fields(X, E, n_left, lo, hi)
+
+
+@njit(cache=True, error_model="numpy")
+def _chunk_close(p, c, lo, hi, S, Q, H, C, E, QN, X, reach, marks, sums, flags, wanted, where, g, n, chunk, n_left,
+                 nx, dtick, nu, kind, formulation, alpha, beta, eta, axis_factor, xsph, uses_energy, vector, eos_code,
+                 eos_params, courant, force_factor):
+    """End the step of active chunk c (particles lo..hi-1): rates, closing kick, EOS, checks (only their entries).
+
+    Into entry p: sums[:, p] the work of the wall forces, flags the failed
+    checks, wanted the smallest step a particle asks for, where that particle.
+    """
+    rlo, rhi = _run_bounds(marks, c, n, chunk, n_left, nx, 3)
+    k_max = _offsets_within(reach, lo + n_left, hi + n_left, g, rlo, rhi)
+    spans = np.empty((2, 2 * k_max + 1), dtype=np.int64)
+    _spans(X, reach, lo + n_left, hi + n_left, k_max, nx, spans)
+    _block_rates(X, QN, spans, nx, n_left, n, lo, hi, k_max, nu, kind, formulation, alpha, beta, eta, axis_factor,
+                 xsph, uses_energy, vector)
+    half = 0.5 * ((C[CT1, c] - C[CT0, c]) * dtick)
+    work_left = 0.0
+    work_right = 0.0
+    for i in range(lo, hi):
+        work_left += half * (Q[QPL, i] + QN[QPL, i])
+        work_right += half * (Q[QPR, i] + QN[QPR, i])
+        S[SR, i] = E[SR, i]
+        S[SU, i] = H[0, i] + half * QN[QU, i]
+        S[SE, i] = H[1, i] + half * QN[QE, i]
+        S[SRHO, i] = E[SRHO, i]
+        S[SH, i] = E[SH, i]
+        for row in range(QN.shape[0]):
+            Q[row, i] = QN[row, i]
+    sums[0, p] = work_left
+    sums[1, p] = work_right
+    _eos(eos_code, eos_params, uses_energy, S, lo, hi)
+    dt_want = np.inf
+    at = lo
+    bad = 0
+    for i in range(lo, hi):
+        want = _dt_want(S, Q, i, courant, force_factor)
+        if want < dt_want:
+            dt_want = want
+            at = i
+        total = S[SR, i] + S[SU, i] + S[SRHO, i] + S[SE, i] + S[SP, i]
+        if not (total - total == 0.0):
+            bad |= NOT_FINITE
+        if not (S[SRHO, i] > 0.0):
+            bad |= NOT_POSITIVE
+        if uses_energy and S[SE, i] < 0.0:
+            bad |= NEGATIVE_ENERGY
+    flags[p] = bad
+    wanted[p] = dt_want
+    where[p] = at
 
 
 @njit(cache=True, error_model="numpy")
@@ -485,14 +535,13 @@ def start_levels(tau, dtick, delta, S, Q, H, D, C, levels, courant, force_factor
     return worst
 
 
-@njit(cache=True, error_model="numpy")
-def block_run(
+def _block_run(
     max_substeps, tau, end, dtick, delta, dt_floor, S, Q, H, D, C, E, QN, X, reach, levels, marks, out, acc,
     nu, kind, formulation, vector, hf2, alpha, beta, eta, axis_factor, xsph, uses_energy,
     left_kind, left_centre, x_left, u_left, right_kind, x_right, u_right,
     eos_code, eos_params, courant, force_factor, ring, chunk,
 ):
-    """Up to ``max_substeps`` substeps of :func:`block_substep` from tick tau, with boundaries and EOS fixed in time.
+    """Up to ``max_substeps`` substeps of :func:`_block_substep` from tick tau, with boundaries and EOS fixed in time.
 
     Stops early at tick ``end`` or at a status other than OK.  acc receives
     [tick of the last substep, substeps done, active particles, work left,
@@ -525,3 +574,10 @@ def block_run(
             break
         tau = np.int64(out[0])
     return status
+
+
+# serial and threaded (the density and rates of the chunks side by side, the same numbers bit for bit)
+block_substep = _compiled(_block_substep, "block_substep", parallel=False)
+block_substep_parallel = _compiled(_block_substep, "block_substep_parallel", parallel=True)
+block_run = _compiled(_block_run, "block_run", parallel=False)
+block_run_parallel = _compiled(_block_run, "block_run_parallel", parallel=False, block_substep=block_substep_parallel)

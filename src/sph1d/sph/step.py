@@ -1008,15 +1008,18 @@ def _fused_step(integrator, dt, S0, Q0, S1, Q1, H, T, X, reach, kb, spans_buf, d
     return SUSPECT if bad else OK
 
 
-def _compiled(function, name, parallel):
+def _compiled(function, name, parallel, **calls):
     """``function`` compiled with numba under its own name.
 
     The serial and the threaded variant are the same Python function; numba
     names its cache files after the function's qualified name, so each
     variant gets a copy under a name of its own (else the two would load
-    each other's machine code from the cache).
+    each other's machine code from the cache).  ``calls`` replaces globals
+    of the copy (name=compiled function), e.g. the threaded variant of a
+    function it calls.
     """
-    copy = types.FunctionType(function.__code__, function.__globals__, name, function.__defaults__, function.__closure__)
+    namespace = dict(function.__globals__, **calls) if calls else function.__globals__
+    copy = types.FunctionType(function.__code__, namespace, name, function.__defaults__, function.__closure__)
     copy.__qualname__ = name
     copy.__doc__ = function.__doc__
     copy.__module__ = function.__module__
