@@ -56,7 +56,7 @@ def main() -> None:
     parser.add_argument("--parts", nargs="+", choices=("sedov", "blast", "threads"), default=["sedov", "blast", "threads"])
     args = parser.parse_args()
     run("sod", 0, 100, "block", "time.t_end=0.01")  # compile outside the measurements
-    run("sedov", 2, 2000, "block", "time.t_end=0.001", "engine.threads=2")
+    run("sedov", 2, 2000, "block", "time.t_end=0.001", f"engine.threads={numba.config.NUMBA_NUM_THREADS}")
     if "sedov" in args.parts or "blast" in args.parts:
         steppings(args)
     if "threads" in args.parts:
