@@ -2,19 +2,31 @@
 
 import csv
 
+import numba
 import numpy as np
 import pytest
 
 import sph1d
 from sph1d.cli import main
 from sph1d.paper import build_report
-from sph1d.studies import convergence_study, resolutions
+from sph1d.studies import convergence_study, level_configs, resolutions
 
 
 def test_resolutions_double():
     assert resolutions(250, 6) == [250, 500, 1000, 2000, 4000, 8000]
     with pytest.raises(sph1d.ConfigError, match="at least 2 levels"):
         resolutions(250, 1)
+
+
+def test_levels_side_by_side_take_one_thread_each():
+    config = sph1d.load_config("blast")
+    side_by_side = level_configs(config, [250, 20000], workers=2)
+    assert [c.particles.n for c in side_by_side] == [250, 20000]
+    assert all(c.engine.threads == 1 and c.problem.compare == "none" for c in side_by_side)
+    assert all(c.engine.threads == 0 for c in level_configs(config, [250, 20000], workers=1))  # alone: automatic
+    config.engine.threads = numba.config.NUMBA_NUM_THREADS
+    chosen = level_configs(config, [250, 20000], workers=2)
+    assert all(c.engine.threads == numba.config.NUMBA_NUM_THREADS for c in chosen)  # as the user said
 
 
 def test_converge_command_writes_the_table(tmp_path, capsys):

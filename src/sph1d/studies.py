@@ -61,6 +61,12 @@ def resolutions(n0: int, levels: int) -> list[int]:
     return [n0 * 2**k for k in range(levels)]
 
 
+def level_configs(config: Config, ns: list[int], workers: int) -> list[Config]:
+    """The configuration of each level; side by side (workers > 1) each run takes one thread unless told otherwise."""
+    shared = ["engine.threads=1"] if workers > 1 and config.engine.threads == 0 else []
+    return [apply_overrides(config, [f"particles.n={n}", "problem.compare=none", *shared]) for n in ns]
+
+
 def run_one(config: Config) -> RunSummary:
     """One SPH run of a study (a top-level function, so a process pool can call it)."""
     from sph1d.simulation import Simulation
@@ -99,8 +105,7 @@ def convergence_study(config: Config, *, n0: int, levels: int, against: str = "a
     cold = nothing_compiled()  # before the reference compiles anything
     comparison, profile = _reference(config, against, ns[-1])
     workers = workers or min(len(ns), os.cpu_count() or 1)
-    shared = ["engine.threads=1"] if workers > 1 and config.engine.threads == 0 else []  # the runs share the cores
-    configs = [apply_overrides(config, [f"particles.n={n}", "problem.compare=none", *shared]) for n in ns]
+    configs = level_configs(config, ns, workers)
     # with nothing compiled yet, the two smallest runs compile here once instead of in every worker
     # (the smallest alone may be a single chunk of block steps, which leaves functions uncompiled)
     first = [run_one(c) for c in configs[:2]] if cold else []
