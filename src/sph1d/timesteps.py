@@ -61,7 +61,7 @@ def block_unsupported(scheme: SPHScheme, integrator_name: str) -> str:
 
 
 class BlockStepper:
-    """The arrays of the block steps of ``scheme`` for n particles."""
+    """The arrays of the block steps of ``scheme`` for n particles, and the compiled substeps for ``threads`` threads."""
 
     name = "block"
 
