@@ -403,13 +403,20 @@ def _block_substep(
 
 
 @njit(cache=True, error_model="numpy")
-def _chunk_density(c, lo, hi, X, E, reach, marks, g, n, chunk, n_left, nx, nu, kind, formulation, axis_factor, vector,
-                   eos_code, eos_params, uses_energy):
-    """Summation density, EOS and the fields in X of particles lo..hi-1 of chunk c (writes only their entries)."""
+def _chunk_spans(c, lo, hi, X, reach, marks, g, n, chunk, n_left, nx):
+    """The spans (see sph.step._spans) of particles lo..hi-1 of chunk c within the run of ring chunks, and k_max."""
     rlo, rhi = _run_bounds(marks, c, n, chunk, n_left, nx, 3)
     k_max = _offsets_within(reach, lo + n_left, hi + n_left, g, rlo, rhi)
     spans = np.empty((2, 2 * k_max + 1), dtype=np.int64)
     _spans(X, reach, lo + n_left, hi + n_left, k_max, nx, spans)
+    return spans, k_max
+
+
+@njit(cache=True, error_model="numpy")
+def _chunk_density(c, lo, hi, X, E, reach, marks, g, n, chunk, n_left, nx, nu, kind, formulation, axis_factor, vector,
+                   eos_code, eos_params, uses_energy):
+    """Summation density, EOS and the fields in X of particles lo..hi-1 of chunk c (writes only their entries)."""
+    spans, k_max = _chunk_spans(c, lo, hi, X, reach, marks, g, n, chunk, n_left, nx)
     _block_density(X, E, spans, nx, n_left, n, lo, hi, k_max, nu, kind, formulation, axis_factor, vector)
     _eos(eos_code, eos_params, uses_energy, E, lo, hi)
     _fill_fields(X, E, n_left, lo, hi)
@@ -424,10 +431,7 @@ def _chunk_close(p, c, lo, hi, S, Q, H, C, E, QN, X, reach, marks, sums, flags, 
     Into entry p: sums[:, p] the work of the wall forces, flags the failed
     checks, wanted the smallest step a particle asks for, where that particle.
     """
-    rlo, rhi = _run_bounds(marks, c, n, chunk, n_left, nx, 3)
-    k_max = _offsets_within(reach, lo + n_left, hi + n_left, g, rlo, rhi)
-    spans = np.empty((2, 2 * k_max + 1), dtype=np.int64)
-    _spans(X, reach, lo + n_left, hi + n_left, k_max, nx, spans)
+    spans, k_max = _chunk_spans(c, lo, hi, X, reach, marks, g, n, chunk, n_left, nx)
     _block_rates(X, QN, spans, nx, n_left, n, lo, hi, k_max, nu, kind, formulation, alpha, beta, eta, axis_factor,
                  xsph, uses_energy, vector)
     half = 0.5 * ((C[CT1, c] - C[CT0, c]) * dtick)
