@@ -5,9 +5,9 @@
 1. numba's own cache is stale across modules: a function that inlines code
    from another file keeps its old machine code when only that file changes
    (shown with two throw-away modules).
-2. sph1d's cache (sph1d/_cache.py) is keyed by the version and a hash of all
+2. sph1d's cache (sph1d/jit_cache.py) is keyed by the version and a hash of all
    sources: a copy of the package is run three times in fresh processes (the
-   first compiles, the second loads the cache), then only kernels.py is
+   first compiles, the second loads the cache), then only sph/kernels.py is
    edited (the cubic kernel scaled by 1.001), and the next run compiles again
    and computes with the new kernel.
 
@@ -67,12 +67,12 @@ def sph1d_cache(tmp: Path) -> None:
     rows = []
     for label in ("first run", "second run", "third run"):
         rows.append((label, *_python(RUN, env, tmp).split()))
-    kernels = copy / "kernels.py"
+    kernels = copy / "sph" / "kernels.py"
     text = kernels.read_text()
     edited = text.replace("return 0.25 * a * a * a - b * b * b", "return 1.001 * (0.25 * a * a * a - b * b * b)")
     assert edited != text, "the cubic kernel's line was not found"
     kernels.write_text(edited)
-    rows.append(("kernels.py edited", *_python(RUN, env, tmp).split()))
+    rows.append(("sph/kernels.py edited", *_python(RUN, env, tmp).split()))
     rows.append(("again", *_python(RUN, env, tmp).split()))
     print(f"   {'':<18} {'wall s':>7}  {'sum of rho':>22}  steps")
     for label, wall, total, steps in rows:

@@ -5,7 +5,7 @@
 
 import sph1d
 from sph1d.exact import NohSolver
-from sph1d.studies import convergence_study
+from sph1d.verify.studies import convergence_study
 
 # 1. the paper's spherical Riemann problem, compared with the grid reference
 config = sph1d.load_config("sod", nu=2)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sph1d.analysis import l1_norm, practical_orders, smoothed
+from sph1d.verify.analysis import l1_norm, practical_orders, smoothed
 from sph1d.state import ParticleState
 
 

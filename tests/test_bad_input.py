@@ -9,7 +9,7 @@ import sph1d
 from sph1d.cli import EXIT_BAD_INPUT, EXIT_RUN_FAILED, main
 from sph1d.config import ConfigError
 from sph1d.io import read_run
-from sph1d.simulation import SimulationError
+from sph1d.engine.simulation import SimulationError
 
 
 @pytest.mark.parametrize("overrides,message", [

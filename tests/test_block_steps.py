@@ -6,6 +6,8 @@ of two of the output interval, and neighbours are predicted); the bounds
 below are the measured differences (in the comments) with a margin.
 """
 
+import functools
+
 import numba
 import numpy as np
 import pytest
@@ -14,15 +16,20 @@ import sph1d
 from sph1d.config import ConfigError
 
 
-def _both(problem, nu, n, *overrides):
-    results = {}
-    for stepping in ("global", "block"):
-        config = sph1d.load_config(problem, nu=nu, n=n, overrides=[f"time.stepping={stepping}", *overrides])
-        simulation = sph1d.Simulation(config)
-        result = simulation.run()
-        compared = simulation.compare(result.final) if config.problem.compare != "none" else None
-        results[stepping] = (result, compared[2] if compared else None)
-    return results["global"], results["block"]
+@functools.lru_cache(maxsize=None)
+def _run(problem, nu, n, stepping, *overrides):
+    """A run and its L1(rho), computed once per session (the tests below share them; none changes them)."""
+    config = sph1d.load_config(problem, nu=nu, n=n, overrides=[f"time.stepping={stepping}", *overrides])
+    simulation = sph1d.Simulation(config)
+    result = simulation.run()
+    compared = simulation.compare(result.final) if config.problem.compare != "none" else None
+    return result, compared[2] if compared else None
+
+
+def _both(problem, nu, n, *overrides, chunk=None):
+    """The global and the block run of a configuration (``chunk``: time.block_size, which the global run ignores)."""
+    block = (f"time.block_size={chunk}",) if chunk else ()
+    return _run(problem, nu, n, "global", *overrides), _run(problem, nu, n, "block", *overrides, *block)
 
 
 def _l1_difference(a, b):
@@ -50,7 +57,7 @@ def test_block_steps_agree_with_the_global_step_on_sod(nu, overrides, bound):
 @pytest.mark.parametrize("nu,overrides", [(0, []), (0, ["particles.spacing=equal-mass"]), (1, []), (2, [])])
 def test_block_steps_keep_total_energy_at_least_as_well_on_sod(nu, overrides):
     """Measured imbalances (global, block): -1.4e-6, -6.5e-7; -1.9e-6, -7.1e-7; -3.5e-6, -1.6e-6; -4.2e-6, -1.6e-6."""
-    (glob, _), (block, _) = _both("sod", nu, 400 if nu == 0 else 300)
+    (glob, _), (block, _) = _both("sod", nu, 400 if nu == 0 else 300, *overrides)
     assert abs(block.balance.energy_imbalance) <= abs(glob.balance.energy_imbalance)
 
 
@@ -64,8 +71,7 @@ def test_block_steps_skip_gas_at_rest(chunk, fraction):
     and 4.5e-7 (L1, relative); the energy imbalances are +5.8e-6 (global),
     +5.4e-6 (64) and -1.2e-6 (256).
     """
-    overrides = ["time.t_end=0.01", "problem.compare=none", f"time.block_size={chunk}"]
-    (glob, _), (block, _) = _both("sedov", 2, 4000, *overrides)
+    (glob, _), (block, _) = _both("sedov", 2, 4000, "time.t_end=0.01", "problem.compare=none", chunk=chunk)
     assert block.particle_steps < fraction * glob.particle_steps
     assert _l1_difference(glob.final, block.final) < 1e-6
     assert abs(block.balance.energy_imbalance) <= abs(glob.balance.energy_imbalance)
@@ -102,7 +108,7 @@ def test_threaded_block_steps_give_the_serial_numbers_bit_for_bit(problem, nu, n
     """The chunks' densities and rates side by side on two threads: every number as on one thread."""
     serial, one = _final(problem, nu, n, "engine.threads=1", *overrides)
     threaded, two = _final(problem, nu, n, "engine.threads=2", *overrides)
-    assert serial.blocks.threads == 1 and threaded.blocks.threads == 2
+    assert serial.stepper.threads == 1 and threaded.stepper.threads == 2
     for name in ("r", "u", "e", "rho", "p", "h"):
         assert np.array_equal(getattr(one.final, name), getattr(two.final, name)), name
     assert one.particle_steps == two.particle_steps
@@ -112,7 +118,7 @@ def test_threaded_block_steps_give_the_serial_numbers_bit_for_bit(problem, nu, n
 def test_block_steps_use_all_cores_from_parallel_from_particles():
     def threads(*overrides):
         config = sph1d.load_config("sedov", n=400, overrides=["problem.compare=none", *overrides])
-        return sph1d.Simulation(config).blocks.threads
+        return sph1d.Simulation(config).stepper.threads
 
     assert threads() == 1  # 400 < engine.parallel_from
     assert threads("engine.parallel_from=400") == numba.config.NUMBA_NUM_THREADS

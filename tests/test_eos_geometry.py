@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from sph1d.eos import EOS, IdealGas, Isothermal, StiffenedGas
-from sph1d.geometry import geometry_index, geometry_name, shell_volume, shell_width
+from sph1d.model.eos import EOS, IdealGas, Isothermal, StiffenedGas
+from sph1d.model.geometry import geometry_index, geometry_name, shell_volume, shell_width
 
 
 @pytest.mark.parametrize("eos", [IdealGas(1.4), IdealGas(5 / 3), StiffenedGas(4.4, 6e8)])

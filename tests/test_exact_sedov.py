@@ -28,7 +28,7 @@ from scipy.integrate import solve_ivp
 
 from sph1d.exact import SOLVERS, SedovSolver
 from sph1d.exact.sedov import SINGULAR, STANDARD, VACUUM
-from sph1d.geometry import GEOMETRIES
+from sph1d.model.geometry import GEOMETRIES
 
 GEOMETRY = {1: "planar", 2: "cylindrical", 3: "spherical"}  # keyed by j = nu + 1
 

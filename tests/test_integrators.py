@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from sph1d.boundaries import Periodic
+from sph1d.model.boundaries import Periodic
 from sph1d.config import SPHSection
-from sph1d.eos import IdealGas
-from sph1d.integrators import INTEGRATORS
-from sph1d.scheme import SPHScheme
+from sph1d.model.eos import IdealGas
+from sph1d.engine.integrators import INTEGRATORS
+from sph1d.engine.scheme import SPHScheme
 from sph1d.state import ParticleState
 
 GAMMA = 1.4

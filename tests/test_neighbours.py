@@ -35,7 +35,10 @@ def test_windows_keep_pairs_at_the_edge_of_the_kernel():
     import sph1d
 
     simulation = sph1d.Simulation(sph1d.load_config("sod", n=200, overrides=["particles.spacing=equal-mass"]))
-    (r, _, _, _, _, h, _), _ = simulation.scheme._extend(simulation.state)
+    from sph1d.sph.layout import XH, XR
+
+    X, _ = simulation.scheme._pack(simulation.state)
+    r, h = X[XR], X[XH]
     lo, hi = neighbour_windows(r, h)
     d = np.abs(r[:, None] - r[None, :])
     interacting = ~(d >= 2.0 * (0.5 * (h[:, None] + h[None, :])))

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import sph1d
-from sph1d.analysis import crossing
+from sph1d.verify.analysis import crossing
 
 
 def _run(name, nu, n, overrides=()):

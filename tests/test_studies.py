@@ -8,8 +8,8 @@ import pytest
 
 import sph1d
 from sph1d.cli import main
-from sph1d.paper import build_report
-from sph1d.studies import convergence_study, level_configs, resolutions
+from sph1d.verify.paper import build_report
+from sph1d.verify.studies import convergence_study, level_configs, resolutions
 
 
 def test_resolutions_double():

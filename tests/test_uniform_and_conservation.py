@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 
 import sph1d
-from sph1d.boundaries import Centre, Free, Periodic, Wall
+from sph1d.model.boundaries import Centre, Free, Periodic, Wall
 from sph1d.config import SPHSection
-from sph1d.eos import IdealGas
-from sph1d.geometry import shell_volume
-from sph1d.scheme import SPHScheme
+from sph1d.model.eos import IdealGas
+from sph1d.model.geometry import shell_volume
+from sph1d.engine.scheme import SPHScheme
 from sph1d.state import ParticleState
 
 SOUND_SPEED = np.sqrt(1.4)

@@ -11,17 +11,53 @@ The public API::
     comparison, profile, l1 = simulation.compare(result.final)   # exact or reference, L1(rho)
 """
 
-from sph1d import _cache
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING
+
+from sph1d import jit_cache
 from sph1d._version import __version__
 
-_cache.configure()  # before any compiled module: the numba cache of this version and these sources
+jit_cache.configure()  # before any compiled module: the numba cache of this version and these sources
 
-from sph1d.comparison import Comparison, Profile, comparison_for
-from sph1d.config import Config, ConfigError, apply_overrides, to_toml
-from sph1d.io import read_run
-from sph1d.problems import PROBLEMS, default_config, load_config
-from sph1d.simulation import RunResult, Simulation, SimulationError, run
-from sph1d.state import ParticleState
+from sph1d.config import Config, ConfigError, apply_overrides, to_toml  # noqa: E402
+from sph1d.problems import PROBLEMS, default_config, load_config  # noqa: E402
+from sph1d.state import ParticleState  # noqa: E402
+
+# loaded on first use, so that importing sph1d loads neither numba nor h5py
+_LAZY = {
+    "RunResult": "sph1d.engine.simulation",
+    "Simulation": "sph1d.engine.simulation",
+    "SimulationError": "sph1d.engine.simulation",
+    "run": "sph1d.engine.simulation",
+    "read_run": "sph1d.io",
+    "Comparison": "sph1d.verify.comparison",
+    "Profile": "sph1d.verify.comparison",
+    "comparison_for": "sph1d.verify.comparison",
+}
+_SUBPACKAGES = ("engine", "exact", "model", "reference", "sph", "verify")
+
+if TYPE_CHECKING:
+    from sph1d.engine.simulation import RunResult, Simulation, SimulationError, run
+    from sph1d.io import read_run
+    from sph1d.verify.comparison import Comparison, Profile, comparison_for
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+    elif name in _SUBPACKAGES:
+        value = importlib.import_module(f"sph1d.{name}")
+    else:
+        raise AttributeError(f"module 'sph1d' has no attribute {name!r}")
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY) | set(_SUBPACKAGES))
+
 
 __all__ = [
     "__version__",

@@ -18,7 +18,7 @@ import logging
 import sys
 from pathlib import Path
 
-from sph1d._cache import nothing_compiled
+from sph1d.jit_cache import nothing_compiled
 from sph1d._version import __version__
 from sph1d.config import ConfigError, to_toml
 from sph1d.problems import PROBLEMS, default_config, load_config, parameter_docs
@@ -131,8 +131,8 @@ def cmd_show_config(args) -> int:
 
 
 def cmd_run(args) -> int:
+    from sph1d.engine.simulation import Simulation, SimulationError
     from sph1d.io import SnapshotWriter, write_particles_csv
-    from sph1d.simulation import Simulation, SimulationError
 
     config = load_config(args.source, nu=args.nu, n=args.n, t_end=args.t_end, overrides=args.set)
     simulation = Simulation(config)
@@ -176,7 +176,7 @@ def cmd_run(args) -> int:
 
         several = len(shown) > 1
         states = [(s, f"SPH, N = {config.particles.n}" + (f", t = {s.t:g}" if several else "")) for s in shown]
-        references = [(p, comparison.label + (f", t = {p.t:g}" if several else "")) for p in profiles]
+        references = [(p, comparison.label) for p in profiles]
         fig = profile_figure(states, references, title=f"{name}, t = {final.t:g}" if not several else name,
                              xlabel="x" if config.geometry.nu == 0 else "r")
         fig.savefig(png_path)
@@ -188,10 +188,10 @@ def cmd_run(args) -> int:
 def cmd_exact(args) -> int:
     import numpy as np
 
-    from sph1d.initial import initial_state
     from sph1d.io import write_profile_csv
+    from sph1d.model.initial import initial_state
+    from sph1d.model.setup import build_eos
     from sph1d.problems import get_problem
-    from sph1d.simulation import build_eos
 
     config = load_config(args.problem, nu=args.nu, overrides=args.set)
     solver = get_problem(config.problem.name).exact_solution(config, initial_state(config, build_eos(config)))
@@ -212,7 +212,7 @@ def cmd_exact(args) -> int:
 
 def cmd_converge(args) -> int:
     from sph1d.problems import get_problem
-    from sph1d.studies import convergence_study, write_convergence_csv
+    from sph1d.verify.studies import convergence_study, write_convergence_csv
 
     config = load_config(args.problem, nu=args.nu, t_end=args.t_end, overrides=args.set)
     problem = get_problem(config.problem.name)
@@ -247,7 +247,7 @@ def cmd_converge(args) -> int:
 
 
 def cmd_paper(args) -> int:
-    from sph1d.paper import build_report
+    from sph1d.verify.paper import build_report
 
     if not 0.0 < args.scale <= 1.0:
         raise ConfigError(f"--scale {args.scale!r} must be in (0, 1]")
@@ -261,17 +261,17 @@ def cmd_paper(args) -> int:
 
 
 def cmd_reference(args) -> int:
-    from sph1d.comparison import ReferenceComparison, supports_reference
     from sph1d.io import write_profile_csv
-    from sph1d.simulation import Simulation
+    from sph1d.model.setup import physical_setup
+    from sph1d.verify.comparison import ReferenceComparison, supports_reference
 
     config = load_config(args.problem, nu=args.nu, t_end=args.t_end, overrides=args.set)
-    simulation = Simulation(config)
-    bounds = (simulation.scheme.left, simulation.scheme.right)
-    if not supports_reference(config, bounds, simulation.eos):
+    setup = physical_setup(config)
+    bounds = (setup.left, setup.right)
+    if not supports_reference(config, bounds, setup.eos):
         raise ConfigError("the grid reference solver supports walls, the centre and pistons with an ideal or isothermal gas")
     cells = args.n or config.problem.reference_cells
-    profile = ReferenceComparison(config, bounds, simulation.eos, cells, args.scheme).profiles([config.time.t_end])[0]
+    profile = ReferenceComparison(config, bounds, setup.eos, cells, args.scheme).profiles([config.time.t_end])[0]
     write_profile_csv(args.output or sys.stdout, profile)
     print(f"# reference solution ({args.scheme}, {cells} cells) at t = {profile.t:g}", file=sys.stderr)
     return 0

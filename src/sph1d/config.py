@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from sph1d import names
+
 
 class ConfigError(ValueError):
     """A configuration that cannot be run; the message names the field and value."""
@@ -29,10 +31,16 @@ def option(default, doc: str, *, choices: tuple | None = None, kind: str | None 
     ``kind`` overrides the type used for checking: 'float', 'int', 'str',
     'bool', 'list', 'table', 'float_list', 'velocity' (number, table or string).
     """
-    meta = {"doc": doc, "choices": choices, "kind": kind}
+    meta = {"doc": doc, "choices": tuple(choices) if choices is not None else None, "kind": kind}
     if isinstance(default, (list, dict)):
         return field(default_factory=lambda: copy.deepcopy(default), metadata=meta)
     return field(default=default, metadata=meta)
+
+
+def choice(registry: names.Names, default: str, what: str):
+    """A field that names one entry of a registry of :mod:`sph1d.names`; its doc lists the entries."""
+    listing = ", ".join(f"{name} ({doc})" for name, doc in registry.items())
+    return option(default, f"{what}: {listing}", choices=tuple(registry))
 
 
 @dataclass
@@ -59,7 +67,7 @@ class GeometrySection:
 class EosSection:
     """[eos]: equation of state."""
 
-    kind: str = option("ideal", "ideal, isothermal (P = c^2 rho) or stiffened", choices=("ideal", "isothermal", "stiffened"))
+    kind: str = choice(names.EOS, "ideal", "equation of state")
     gamma: float = option(1.4, "adiabatic index (ideal, stiffened)")
     sound_speed: float = option(1.0, "isothermal sound speed c (isothermal; a problem may prescribe c(t))")
     p_inf: float = option(0.0, "stiffening pressure (stiffened)")
@@ -88,9 +96,8 @@ class ParticlesSection:
 class BoundariesSection:
     """[boundaries]: the two ends."""
 
-    left: str = option("wall", "wall, piston, centre (nu > 0, r_min = 0), free or periodic",
-                       choices=("wall", "piston", "centre", "free", "periodic"))
-    right: str = option("wall", "wall, piston, free or periodic", choices=("wall", "piston", "centre", "free", "periodic"))
+    left: str = choice(names.BOUNDARIES, "wall", "left end")
+    right: str = choice(names.BOUNDARIES, "wall", "right end")
     left_velocity: Any = option(0.0, "piston velocity: a number, a table [[t, U], ...], a CSV file (t,U), or 'problem'", kind="velocity")
     right_velocity: Any = option(0.0, "piston velocity: a number, a table [[t, U], ...], a CSV file (t,U), or 'problem'", kind="velocity")
 
@@ -102,14 +109,12 @@ class TimeSection:
     t_start: float = option(0.0, "start time")
     t_end: float = option(0.2, "end time")
     outputs: list = option([], "extra snapshot times between t_start and t_end (t_end is always written)", kind="float_list")
-    integrator: str = option("leapfrog", "euler (the paper's), leapfrog (KDK, 2nd order) or rk2 (Heun)",
-                             choices=("euler", "leapfrog", "rk2"))
+    integrator: str = choice(names.INTEGRATORS, "leapfrog", "time integrator")
     courant: float = option(0.3, "Courant number of the signal-speed and compression limits")
     force_factor: float = option(0.25, "factor of the acceleration limit sqrt(h/|a|)")
     dt_max: float = option(math.inf, "largest allowed time step")
     dt_min: float = option(1e-12, "smallest allowed time step, as a fraction of t_end - t_start (collapse)")
-    stepping: str = option("global", "global (one time step for all particles) or block (power-of-two steps per chunk of particles)",
-                           choices=("global", "block"))
+    stepping: str = choice(names.STEPPINGS, "global", "time steps")
     block_size: int = option(256, "time.stepping = block: particles per chunk (each chunk has its own step)")
 
 
@@ -117,13 +122,11 @@ class TimeSection:
 class SPHSection:
     """[sph]: the discretisation."""
 
-    formulation: str = option("omang", "omang (averaged kernel everywhere, energy-conserving) or paper (Zubov & Lebedev)",
-                              choices=("paper", "omang"))
-    kernel: str = option("cubic", "cubic, quintic or wendland_c2 (support 2h)", choices=("cubic", "quintic", "wendland_c2"))
-    density: str = option("summation", "continuity (the paper's eq. 2) or summation", choices=("continuity", "summation"))
+    formulation: str = choice(names.FORMULATIONS, "omang", "formulation")
+    kernel: str = choice(names.KERNELS, "cubic", "smoothing kernel of support 2h")
+    density: str = choice(names.DENSITIES, "summation", "density")
     h_factor: float = option(2.0, "h = h_factor * (local particle spacing)")
-    smoothing: str = option("spacing", "local spacing: harmonic mean of neighbour distances (spacing) or m / (r^nu rho) (mass)",
-                            choices=("spacing", "mass"))
+    smoothing: str = choice(names.SMOOTHINGS, "spacing", "local spacing")
     alpha: float = option(1.0, "linear viscosity coefficient")
     beta: float = option(2.0, "quadratic viscosity coefficient")
     eta: float = option(0.1, "viscosity softening eta (in units of h)")
@@ -135,8 +138,7 @@ class SPHSection:
 class EngineSection:
     """[engine]: how the steps are computed (the results do not depend on it)."""
 
-    path: str = option("auto", "auto (fused where supported), fused (one compiled call per step) or plain (the reference path)",
-                       choices=("auto", "fused", "plain"))
+    path: str = choice(names.ENGINE_PATHS, "auto", "how a global step is computed")
     threads: int = option(0, "threads of the fused step and the block steps: 0 = all cores from engine.parallel_from particles up, else this many")
     parallel_from: int = option(10000, "with engine.threads = 0: the number of particles from which all cores are used")
 

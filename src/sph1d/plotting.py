@@ -1,8 +1,10 @@
 """Profile figures in the style of the paper: velocity, density, pressure, internal energy.
 
-Every function returns a matplotlib Figure built through the object API;
-the package style sheet is applied in a context, never globally, and
-matplotlib is imported only when a figure is drawn.
+Every function returns a matplotlib Figure built through the object API
+(:class:`matplotlib.figure.Figure`, not pyplot: nothing is registered in
+pyplot's figure manager, so nothing is left open); the package style sheet
+is applied in a context, never globally, and matplotlib is imported only
+when a figure is drawn.
 """
 
 from __future__ import annotations
@@ -22,12 +24,13 @@ LINE_STYLES = ("--", ":", "-.", (0, (5, 1, 1, 1, 1, 1)))
 
 @contextmanager
 def style():
-    """The package style sheet, in a context."""
-    import matplotlib.pyplot as plt
+    """The package style sheet, in a context; yields matplotlib's Figure class."""
+    import matplotlib.style
+    from matplotlib.figure import Figure
 
     with resources.as_file(resources.files("sph1d") / "sph1d.mplstyle") as path:
-        with plt.style.context(str(path)):
-            yield plt
+        with matplotlib.style.context(str(path)):
+            yield Figure
 
 
 def profile_figure(
@@ -42,17 +45,18 @@ def profile_figure(
 
     ``states``: (particle state, label) pairs drawn as broken lines;
     ``references``: (profile with standard field names, label) pairs drawn
-    as solid lines.  ``fields`` limits the panels (e.g. velocity, density).
+    as solid black lines, one legend entry per label (the solution at
+    several times is one label).  ``fields`` limits the panels (e.g.
+    velocity, density).
     """
     panels = [p for p in PANELS if fields is None or p[0] in fields]
-    with style() as plt:
+    with style() as Figure:
         rows = 1 if len(panels) <= 2 else 2
         cols = 2 if len(panels) > 1 else 1
-        fig, axes = plt.subplots(rows, cols, figsize=(8.0, 3.3 * rows), squeeze=False)
-        # the solutions at several times are all solid black: one legend entry for them
-        reference_labels = [name.split(", t = ")[0] for _, name in references]
-        reference_labels = [lab if lab not in reference_labels[:k] else "_nolegend_"
-                            for k, lab in enumerate(reference_labels)]
+        fig = Figure(figsize=(8.0, 3.3 * rows))
+        axes = fig.subplots(rows, cols, squeeze=False)
+        reference_labels = [name if name not in [n for _, n in references[:k]] else "_nolegend_"
+                            for k, (_, name) in enumerate(references)]
         for ax, (long, short, label) in zip(axes.flat, panels):
             for (profile, _), name in zip(references, reference_labels):
                 ax.plot(profile.position, getattr(profile, long), "-", color="black", lw=1.0, label=name)
@@ -91,8 +95,9 @@ def error_figure(h, errors: dict[str, Sequence[float]], *, title: str = "", ylab
     markers = ("o", "s", "^", "v", "D", "x", "+", "*")
     from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator
 
-    with style() as plt:
-        fig, ax = plt.subplots(figsize=(5.0, 4.0))
+    with style() as Figure:
+        fig = Figure(figsize=(5.0, 4.0))
+        ax = fig.subplots()
         for k, (name, values) in enumerate(errors.items()):
             ax.loglog(h, values, marker=markers[k % len(markers)], linestyle="-" if k == 0 else "--",
                       color="black" if k == 0 else "0.4", label=name)

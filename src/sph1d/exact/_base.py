@@ -29,7 +29,7 @@ from typing import Any, Callable, ClassVar
 
 import numpy as np
 
-from sph1d.geometry import geometry_index
+from sph1d.model.geometry import geometry_index
 
 FIELDS = ("density", "velocity", "pressure", "specific_internal_energy")
 
@@ -81,7 +81,7 @@ def one_of(*choices) -> Callable[[Any], str | None]:
 
 
 def geometry(value) -> str | None:
-    """Check: a geometry name or index accepted by :func:`sph1d.geometry.geometry_index`."""
+    """Check: a geometry name or index accepted by :func:`sph1d.model.geometry.geometry_index`."""
     try:
         geometry_index(value)
     except ValueError as err:

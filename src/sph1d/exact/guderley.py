@@ -46,7 +46,7 @@ import numpy as np
 
 from sph1d.exact._base import ExactSolver, Parameter, greater_than, positive
 from sph1d.exact.guderley_similarity import GuderleySimilarity
-from sph1d.geometry import geometry_index
+from sph1d.model.geometry import geometry_index
 
 
 def _curvilinear(value) -> str | None:

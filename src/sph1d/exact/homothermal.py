@@ -55,7 +55,7 @@ from sph1d.exact.homothermal_similarity import (
     check_exponent,
     similarity_solution,
 )
-from sph1d.geometry import geometry_index, geometry_name
+from sph1d.model.geometry import geometry_index, geometry_name
 
 #: Default similarity exponent (see docs/homothermal.md, "Choice of the default alpha").
 DEFAULT_ALPHA = 0.6

@@ -39,7 +39,7 @@ from __future__ import annotations
 import numpy as np
 
 from sph1d.exact._base import ExactSolver, Parameter, geometry, greater_than, positive
-from sph1d.geometry import geometry_index
+from sph1d.model.geometry import geometry_index
 
 
 def _zero(value) -> str | None:

@@ -72,7 +72,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sph1d.exact._base import ExactSolver, Parameter, finite, greater_than, non_negative
-from sph1d.geometry import geometry_index
+from sph1d.model.geometry import geometry_index
 
 #: Default relative tolerance on the pressure change of the Newton iteration.
 PRESSURE_TOLERANCE = 1e-12

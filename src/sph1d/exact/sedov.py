@@ -104,7 +104,7 @@ import numpy as np
 from scipy import integrate
 
 from sph1d.exact._base import ExactSolver, Parameter, geometry, greater_than, non_negative, positive
-from sph1d.geometry import full_angle, geometry_index
+from sph1d.model.geometry import full_angle, geometry_index
 
 log = logging.getLogger(__name__)
 

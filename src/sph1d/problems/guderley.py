@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from sph1d.config import Config
-from sph1d.exact._base import Parameter
+from sph1d.exact import Parameter
 
 NAME = "guderley"
 DESCRIPTION = "Guderley's converging shock (gamma 5/3) driven by the exact piston; focusing at t = 0.596"

@@ -12,7 +12,7 @@ does not give it.
 from __future__ import annotations
 
 from sph1d.config import Config
-from sph1d.exact._base import Parameter
+from sph1d.exact import Parameter
 from sph1d.problems.guderley import tabulated_path
 
 NAME = "homothermal"

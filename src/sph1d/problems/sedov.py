@@ -14,7 +14,7 @@ energy actually deposited in the particles.  Block time steps by default
 from __future__ import annotations
 
 from sph1d.config import Config
-from sph1d.geometry import full_angle
+from sph1d.model.geometry import full_angle
 
 NAME = "sedov"
 DESCRIPTION = "point explosion (Sedov-Taylor): 1e7 in r < 0.1, wall at r = 20, 20 000 particles"
@@ -37,9 +37,7 @@ def default_config(nu: int) -> Config:
     ]
     config.particles.n = 20000
     config.time.t_end = END_TIME[nu]
-    # the cold gas the shock has not reached costs nothing: 27 times faster than one global step
-    # at the paper's N = 20 000, the same solution and energy (README, Speed)
-    config.time.stepping = "block"
+    config.time.stepping = "block"  # the cold gas the shock has not reached costs nothing (docs/speed.md)
     config.boundaries.left = "centre" if nu > 0 else "wall"
     config.boundaries.right = "wall"
     return config

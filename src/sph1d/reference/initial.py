@@ -20,7 +20,7 @@ from typing import Callable, Sequence, Union
 
 import numpy as np
 
-from sph1d.geometry import shell_volume
+from sph1d.model.geometry import shell_volume
 from sph1d.reference._checks import real_number
 from sph1d.reference.gas import IdealGas, IsothermalGas
 

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from sph1d.geometry import geometry_index, shell_volume
+from sph1d.model.geometry import geometry_index, shell_volume
 
 FIELDS = ("density", "velocity", "pressure", "specific_internal_energy", "sound_speed")
 ARRAYS = ("edges", "position", "mass") + FIELDS

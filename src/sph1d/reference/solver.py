@@ -17,7 +17,7 @@ from typing import Sequence
 import numpy as np
 
 from sph1d._version import __version__
-from sph1d.geometry import geometry_index, geometry_name
+from sph1d.model.geometry import geometry_index, geometry_name
 from sph1d.reference._checks import real_number
 from sph1d.reference.boundaries import Boundary, check_boundary, check_piston_start
 from sph1d.reference.errors import ReferenceSolverError

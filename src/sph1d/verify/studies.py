@@ -19,9 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-from sph1d._cache import nothing_compiled
-from sph1d.analysis import l1_norm, practical_orders, smoothed
-from sph1d.comparison import ExactComparison, Profile, ReferenceComparison, comparison_for
+from sph1d.jit_cache import nothing_compiled
+from sph1d.verify.analysis import l1_norm, practical_orders, smoothed
+from sph1d.verify.comparison import ExactComparison, Profile, ReferenceComparison, comparison_for
 from sph1d.config import Config, ConfigError, apply_overrides
 from sph1d.state import ParticleState
 
@@ -69,7 +69,7 @@ def level_configs(config: Config, ns: list[int], workers: int) -> list[Config]:
 
 def run_one(config: Config) -> RunSummary:
     """One SPH run of a study (a top-level function, so a process pool can call it)."""
-    from sph1d.simulation import Simulation
+    from sph1d.engine.simulation import Simulation
 
     simulation = Simulation(config)
     result = simulation.run()
@@ -81,7 +81,7 @@ def run_one(config: Config) -> RunSummary:
 
 def _reference(config: Config, against: str, finest: int):
     """The exact or high-resolution grid reference at the end time."""
-    from sph1d.simulation import Simulation
+    from sph1d.engine.simulation import Simulation
 
     simulation = Simulation(config)
     bounds = (simulation.scheme.left, simulation.scheme.right)
@@ -135,7 +135,7 @@ def grid_scheme_errors(config: Config, scheme: str, cells: list[int], profile: P
     The cell averages are compared as a piecewise-constant function sampled on
     the reference grid (each reference point takes the value of its cell).
     """
-    from sph1d.simulation import Simulation
+    from sph1d.engine.simulation import Simulation
 
     simulation = Simulation(config)
     bounds = (simulation.scheme.left, simulation.scheme.right)

@@ -17,8 +17,8 @@ from __future__ import annotations
 import numpy as np
 
 from sph1d.config import Config
-from sph1d.eos import EquationOfState
-from sph1d.geometry import shell_volume
+from sph1d.model.eos import EquationOfState
+from sph1d.model.geometry import shell_volume
 from sph1d.state import ParticleState
 
 

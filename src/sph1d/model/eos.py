@@ -1,9 +1,10 @@
-"""Equations of state P = P(rho, E) behind one interface.
+"""Equations of state P = P(rho, E) behind one interface, in a registry bound to :data:`sph1d.names.EOS`.
 
-Each EOS is a small class with a registry name, validated parameters, and an
-integer ``code`` plus a parameter vector ``params(t)`` that the compiled
-:func:`pressure_and_sound_speed` understands, so the hot path needs no Python
-objects.  A new EOS adds a class here and a branch there.
+Each EOS is a small class with a registry name, validated parameters, and
+the integer ``code`` of its name plus a parameter vector ``params(t)`` that
+the compiled :func:`sph1d.sph.eos.fill_eos` understands, so the hot path
+needs no Python objects.  A new EOS is a name in :data:`sph1d.names.EOS`, a
+class here and a branch there (docs/contributing.md).
 
 - ``ideal``:      P = (gamma - 1) rho E,              c^2 = gamma P / rho
 - ``isothermal``: P = c(t)^2 rho (E unused),          c = c(t), constant or a
@@ -18,55 +19,33 @@ import math
 from typing import Callable
 
 import numpy as np
-from numba import njit
 
-IDEAL = 0
-ISOTHERMAL = 1
-STIFFENED = 2
-
-
-@njit(cache=True, error_model="numpy")
-def pressure_and_sound_speed(code, params, rho, e):
-    """Return (P, c) arrays for density rho and specific internal energy e."""
-    p = np.empty(rho.size)
-    c = np.empty(rho.size)
-    eos_fill(code, params, rho, e, p, c)
-    return p, c
-
-
-@njit(cache=True, error_model="numpy")
-def eos_fill(code, params, rho, e, p, c):
-    """Write P and c for density rho and specific internal energy e into p and c."""
-    n = rho.size
-    if code == IDEAL:
-        gm1 = params[0] - 1.0
-        for i in range(n):
-            p[i] = gm1 * rho[i] * e[i]
-            c[i] = math.sqrt(max(params[0] * p[i] / rho[i], 0.0))
-    elif code == ISOTHERMAL:
-        for i in range(n):
-            p[i] = params[0] * params[0] * rho[i]
-            c[i] = params[0]
-    else:
-        gm1 = params[0] - 1.0
-        for i in range(n):
-            p[i] = gm1 * rho[i] * e[i] - params[0] * params[1]
-            c[i] = math.sqrt(max(params[0] * (p[i] + params[1]) / rho[i], 0.0))
+from sph1d import names
 
 
 class EquationOfState:
     """Contract of an EOS.
 
-    1. ``name``: registry key; ``code``: branch of :func:`pressure_and_sound_speed`;
+    1. ``name``: registry key (its ``code`` follows from :data:`sph1d.names.EOS`);
     2. ``uses_energy``: False if P does not depend on E (then E is not evolved);
     3. ``params(t)``: float64 parameter vector at time t;
     4. ``energy_from_pressure(rho, p)``: E that gives pressure p at density rho
-       (for initial conditions given by pressure).
+       (for initial conditions given by pressure);
+    5. ``from_config(section, sound_speed)``: the EOS of an ``[eos]`` section
+       (``sound_speed``: a prescribed c(t), for the EOS that take one).
     """
 
     name = ""
     code = -1
     uses_energy = True
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        cls.code = names.EOS.code(cls.name)
+
+    @classmethod
+    def from_config(cls, section, sound_speed: Callable[[float], float] | None = None) -> "EquationOfState":
+        raise NotImplementedError
 
     def params(self, t: float) -> np.ndarray:
         raise NotImplementedError
@@ -76,6 +55,8 @@ class EquationOfState:
 
     def evaluate(self, rho, e, t: float = 0.0):
         """(P, c) at density rho and energy e, at time t."""
+        from sph1d.sph.eos import pressure_and_sound_speed
+
         rho = np.ascontiguousarray(rho, dtype=float)
         e = np.ascontiguousarray(e, dtype=float)
         return pressure_and_sound_speed(self.code, self.params(t), rho, e)
@@ -85,13 +66,16 @@ class IdealGas(EquationOfState):
     """Ideal gas, P = (gamma - 1) rho E."""
 
     name = "ideal"
-    code = IDEAL
 
     def __init__(self, gamma: float = 1.4):
         if not (isinstance(gamma, (int, float)) and math.isfinite(gamma) and gamma > 1.0):
             raise ValueError(f"eos.gamma = {gamma!r} must be a number > 1")
         self.gamma = float(gamma)
         self._params = np.array([self.gamma])
+
+    @classmethod
+    def from_config(cls, section, sound_speed=None):
+        return cls(section.gamma)
 
     def params(self, t):
         return self._params
@@ -104,7 +88,6 @@ class StiffenedGas(EquationOfState):
     """Stiffened gas, P = (gamma - 1) rho E - gamma p_inf."""
 
     name = "stiffened"
-    code = STIFFENED
 
     def __init__(self, gamma: float = 4.4, p_inf: float = 0.0):
         if not (isinstance(gamma, (int, float)) and math.isfinite(gamma) and gamma > 1.0):
@@ -114,6 +97,10 @@ class StiffenedGas(EquationOfState):
         self.gamma = float(gamma)
         self.p_inf = float(p_inf)
         self._params = np.array([self.gamma, self.p_inf])
+
+    @classmethod
+    def from_config(cls, section, sound_speed=None):
+        return cls(section.gamma, section.p_inf)
 
     def params(self, t):
         return self._params
@@ -130,7 +117,6 @@ class Isothermal(EquationOfState):
     """
 
     name = "isothermal"
-    code = ISOTHERMAL
     uses_energy = False
 
     def __init__(self, sound_speed: float | Callable[[float], float] = 1.0):
@@ -141,6 +127,10 @@ class Isothermal(EquationOfState):
                 raise ValueError(f"eos.sound_speed = {sound_speed!r} must be a number > 0")
             value = float(sound_speed)
             self.sound_speed = lambda t: value
+
+    @classmethod
+    def from_config(cls, section, sound_speed=None):
+        return cls(sound_speed if sound_speed is not None else section.sound_speed)
 
     def params(self, t):
         c = float(self.sound_speed(t))
@@ -153,3 +143,4 @@ class Isothermal(EquationOfState):
 
 
 EOS = {cls.name: cls for cls in (IdealGas, Isothermal, StiffenedGas)}
+names.EOS.require(EOS, "the equations of state of sph1d.model.eos")

@@ -3,7 +3,7 @@
 numba's on-disk cache checks only the time stamp and size of the file in
 which a function is defined.  Most of sph1d's compiled functions inline code
 from other modules (every pair loop inlines the kernels of
-:mod:`sph1d.kernels` and :mod:`sph1d.sph.axis`), so an edit or an upgrade
+:mod:`sph1d.sph.kernels` and :mod:`sph1d.sph.averaged`), so an edit or an upgrade
 that changed only such a module could be served from the cache as the old
 machine code.  sph1d therefore puts its cache in a directory named after its
 version and a hash of the contents of all its source files:
@@ -17,6 +17,9 @@ removed.  numba's own keys (its version, the CPU and its features, the
 function's signature) still apply inside the directory.
 
 This module is imported by ``sph1d/__init__.py`` before any compiled module.
+It does not import numba: if numba is not loaded yet it sets
+``NUMBA_CACHE_DIR`` for it (processes started from this one inherit it, and
+recognise it as configured), else it sets ``numba.config.CACHE_DIR``.
 """
 
 from __future__ import annotations
@@ -24,7 +27,9 @@ from __future__ import annotations
 import hashlib
 import os
 import shutil
+import sys
 import time
+from functools import lru_cache
 from pathlib import Path
 
 from sph1d._version import __version__
@@ -45,17 +50,25 @@ def source_hash(package: Path = PACKAGE) -> str:
     return digest.hexdigest()
 
 
+@lru_cache(maxsize=1)
+def _name() -> str:
+    """numba-<version>-<hash of this package's sources> (hashed once per process)."""
+    return f"numba-{__version__}-{source_hash()}"
+
+
 def cache_base() -> Path:
-    """$NUMBA_CACHE_DIR, else $XDG_CACHE_HOME/sph1d, else ~/.cache/sph1d."""
+    """$NUMBA_CACHE_DIR (its parent if it is already this version's directory), else
+    $XDG_CACHE_HOME/sph1d, else ~/.cache/sph1d."""
     if os.environ.get("NUMBA_CACHE_DIR"):
-        return Path(os.environ["NUMBA_CACHE_DIR"])
+        given = Path(os.environ["NUMBA_CACHE_DIR"])
+        return given.parent if given.name == _name() else given
     xdg = os.environ.get("XDG_CACHE_HOME")
     return (Path(xdg) if xdg else Path.home() / ".cache") / "sph1d"
 
 
 def cache_directory() -> Path:
     """The cache directory of this version and these sources."""
-    return cache_base() / f"numba-{__version__}-{source_hash()}"
+    return cache_base() / _name()
 
 
 def configure() -> Path | None:
@@ -64,15 +77,16 @@ def configure() -> Path | None:
     Returns the directory, or None if it cannot be created (then numba
     falls back to its own locations, with its own staleness rules).
     """
-    import numba
-
     path = cache_directory()
     try:
         path.mkdir(parents=True, exist_ok=True)
         os.utime(path)
     except OSError:
         return None
-    numba.config.CACHE_DIR = str(path)
+    if "numba" in sys.modules:
+        sys.modules["numba"].config.CACHE_DIR = str(path)
+    else:
+        os.environ["NUMBA_CACHE_DIR"] = str(path)
     _prune(path)
     return path
 

@@ -6,7 +6,7 @@ Lebedev, after eq. 6):
     <f(x)> = sum_i (m_i / rho_i) f_i W(x - x_i; h_i)                   (nu = 0)
     <f(r)> = sum_i (m_i / rho_i) f_i K(r, r_i; h_i)                    (nu = 1, 2)
 
-with K the shell- or ring-averaged kernel of :mod:`sph1d.sph.axis`; far from
+with K the shell- or ring-averaged kernel of :mod:`sph1d.sph.averaged`; far from
 the axis K(r, r_i) -> W(r - r_i)/r^nu, the paper's form with linear masses
 m_i / r_i^nu, and at the axis it stays finite where m_i / r_i^nu does not.
 Mirror images of the particles beyond walls (and, for nu = 0, a symmetry
@@ -24,8 +24,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from sph1d.kernels import kernel_code, w1
-from sph1d.sph.axis import axis_kernel
+from sph1d.names import KERNELS
+from sph1d.sph.averaged import averaged_kernel
+from sph1d.sph.kernels import w1
 from sph1d.state import ParticleState
 
 
@@ -44,7 +45,7 @@ def _smooth_sum(nu, x, r, weight, values, h, kind):
             if nu == 0:
                 total += weight[i] * values[i] * w1(kind, x[k] - r[i], h[i])
             else:
-                total += weight[i] * values[i] * axis_kernel(nu, kind, x[k], r[i], h[i])[0]
+                total += weight[i] * values[i] * averaged_kernel(nu, kind, x[k], r[i], h[i])[0]
             i += 1
         out[k] = total
     return out
@@ -89,7 +90,7 @@ def smoothed(state: ParticleState, x, field: str = "density", *, nu: int = 0,
     out[sorted_x] = _smooth_sum(
         nu, np.ascontiguousarray(np.abs(x[sorted_x]) if nu else x[sorted_x]), np.ascontiguousarray(r[order]),
         np.concatenate(parts_w)[order], np.concatenate(parts_f)[order],
-        np.concatenate(parts_h)[order], kernel_code(kernel),
+        np.concatenate(parts_h)[order], KERNELS.code(kernel),
     )
     return out
 

@@ -1,4 +1,4 @@
-"""Shell- and ring-averaged kernels near the symmetry axis (Omang, Børve & Trulsen 2006).
+"""Shell- and ring-averaged kernels of the curvilinear geometries (Omang, Børve & Trulsen 2006).
 
 A particle of sph1d at radius r' with mass m' per unit angle stands for a
 whole sphere shell (nu = 2, mass 4 pi m') or cylinder ring (nu = 1, mass
@@ -18,10 +18,10 @@ The sphere's integrand s W_3D(s) is a polynomial on each piece of the kernel,
 so a 4-point Gauss–Legendre rule per piece integrates it exactly.  The ring
 integrand is smooth on each piece, in phi near the axis (12 points per piece)
 and in y = s sin(angle) elsewhere (8 points per piece, see
-:func:`ring_kernel`), to about 1e-8 of the kernel.  Derivatives come from differentiating under
-the integral sign (the integrand and its slope vanish at s = 2h, so the
-moving limit adds nothing), so K_r and K_rp are the exact derivatives of the
-quadrature up to its own error:
+:func:`ring_kernel`), to about 1e-8 of the kernel.  Derivatives come from
+differentiating under the integral sign (the integrand and its slope vanish
+at s = 2h, so the moving limit adds nothing), so K_r and K_rp are the exact
+derivatives of the quadrature up to its own error:
 
     dI/dr = (r+r') W_3D(r+r') - (r-r') W_3D(|r-r'|),  I = 2 r r' W_S,
     dW_C/dr = 1/pi * integral dW_2D/ds * (r - r' cos phi)/s dphi.
@@ -34,23 +34,30 @@ import math
 import numpy as np
 from numba import njit
 
-from sph1d.kernels import BREAKPOINTS, sigma, shape, shape_derivative, wd, dwd
+from sph1d.sph.kernels import BREAKPOINTS, SIGMA, dwd, power, shape, wd
 
 _GL4_X, _GL4_W = np.polynomial.legendre.leggauss(4)
 _GL12_X, _GL12_W = np.polynomial.legendre.leggauss(12)
 _GL8_X, _GL8_W = np.polynomial.legendre.leggauss(8)
-_BREAKS = np.array([[b for b in BREAKPOINTS[k]] + [2.0] * (2 - len(BREAKPOINTS[k])) for k in sorted(BREAKPOINTS)])
+_WIDEST = max(max(len(b) for b in BREAKPOINTS.values()), 1)  # a row of breakpoints per kernel, padded with 2
+
+
+def _rows(breakpoints):
+    return np.array([list(breakpoints[k]) + [2.0] * (_WIDEST - len(breakpoints[k])) for k in sorted(breakpoints)])
+
+
+_BREAKS = _rows(BREAKPOINTS)
 _NBREAKS = np.array([len(BREAKPOINTS[k]) for k in sorted(BREAKPOINTS)])
 # the y-form of the ring kernel splits a kernel without breakpoints at q = 1, where its
 # integrand changes from ~ sqrt(d^2 + y^2) behaviour to smooth
-_YBREAKS = np.array([[b for b in (BREAKPOINTS[k] or (1.0,))] + [2.0] * (2 - len(BREAKPOINTS[k] or (1.0,)))
-                     for k in sorted(BREAKPOINTS)])
-_NYBREAKS = np.array([len(BREAKPOINTS[k] or (1.0,)) for k in sorted(BREAKPOINTS)])
+_YBREAKPOINTS = {k: b or (1.0,) for k, b in BREAKPOINTS.items()}
+_YBREAKS = _rows(_YBREAKPOINTS)
+_NYBREAKS = np.array([len(_YBREAKPOINTS[k]) for k in sorted(_YBREAKPOINTS)])
 
-_TINY = 1e-6  # below r/h = 1e-6 the r -> 0 limit of the averaged kernels is used
+TINY = 1e-6  # below r/h = 1e-6 the r -> 0 limit of the averaged kernels is used
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def _piece(kind, k):
     """Edges (q0, q1) of the k-th polynomial piece of a kernel's shape."""
     last = _NBREAKS[kind]
@@ -59,52 +66,53 @@ def _piece(kind, k):
     return q0, q1
 
 
-@njit(cache=True, error_model="numpy")
-def _q_moment(kind, a, b):
-    """integral_a^b q f_3(q) dq, exactly (Gauss–Legendre on each polynomial piece)."""
-    total = 0.0
-    for k in range(_NBREAKS[kind] + 1):
-        q0, q1 = _piece(kind, k)
-        lo = max(a, q0)
-        hi = min(b, q1)
-        if hi > lo:
-            half = 0.5 * (hi - lo)
-            mid = 0.5 * (hi + lo)
-            for n in range(4):
-                q = mid + half * _GL4_X[n]
-                total += half * _GL4_W[n] * q * shape(kind, 3, q)
-    return total
-
-
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def shell_kernel(kind, r, rp, h):
     """K = 4 pi W_S(r, r'; h) and its derivatives (dK/dr, dK/dr') for the sphere.
 
     W_S is the 3D kernel averaged over the shell of radius r' seen from radius r
     (Omang, Børve & Trulsen 2006, spherical case); see the module docstring.
+    Written without branches (every case computed, the right one selected,
+    the pieces outside the integration range adding exact zeros) so that the
+    pair loops that inline it become SIMD code.
     """
     d = abs(r - rp)
-    if d >= 2.0 * h:
-        return 0.0, 0.0, 0.0
     four_pi = 4.0 * math.pi
-    if r < _TINY * h or rp < _TINY * h:
-        # limit r -> 0 (or r' -> 0): the shell collapses to a point at distance r' (or r)
-        far = rp if r < _TINY * h else r
-        value = four_pi * wd(kind, 3, far, h)
-        slope = four_pi * dwd(kind, 3, far, h)
-        if r < _TINY * h:
-            return value, 0.0, slope
-        return value, slope, 0.0
+    sigma3 = SIGMA[kind, 2]
+    tiny_r = r < TINY * h
+    tiny = tiny_r or rp < TINY * h
+    # the limit r -> 0 (or r' -> 0): the shell collapses to a point at distance r' (or r)
+    far = rp if tiny_r else r
+    h3 = power(h, 3)
+    f_far, df_far = shape(kind, 3, far / h)
+    value_t = four_pi * (sigma3 * f_far / h3)  # 4 pi W_3D(far), 4 pi dW_3D/ds(far)
+    slope_t = four_pi * (sigma3 * df_far / power(h, 4))
+    # the general case: integral over s of s W_3D(s) from |r - r'| to r + r' (or 2h)
     a = d / h
     b = min((r + rp) / h, 2.0)
-    integral = sigma(kind, 3) * _q_moment(kind, a, b) / h  # = integral s W_3D(s) ds
+    total = 0.0
+    for piece in range(_NBREAKS[kind] + 1):
+        q0, q1 = _piece(kind, piece)
+        lo = max(a, q0)
+        hi = min(b, q1)
+        half = 0.5 * (hi - lo)
+        mid = 0.5 * (hi + lo)
+        for k in range(4):
+            q = mid + half * _GL4_X[k]
+            term = half * _GL4_W[k] * q * shape(kind, 3, q)[0]
+            total += term if hi > lo else 0.0
+    integral = sigma3 * total / h
     rr2 = 2.0 * r * rp
     value = integral / rr2
-    outer = (r + rp) * wd(kind, 3, r + rp, h)
-    inner = wd(kind, 3, d, h)
+    outer = (r + rp) * (sigma3 * shape(kind, 3, (r + rp) / h)[0] / h3)
+    inner = sigma3 * shape(kind, 3, d / h)[0] / h3
     k_r = (outer - (r - rp) * inner) / rr2 - value / r
     k_rp = (outer - (rp - r) * inner) / rr2 - value / rp
-    return four_pi * value, four_pi * k_r, four_pi * k_rp
+    out = d >= 2.0 * h
+    value = 0.0 if out else (value_t if tiny else four_pi * value)
+    k_r = 0.0 if out else ((0.0 if tiny_r else slope_t) if tiny else four_pi * k_r)
+    k_rp = 0.0 if out else ((slope_t if tiny_r else 0.0) if tiny else four_pi * k_rp)
+    return value, k_r, k_rp
 
 
 @njit(cache=True, error_model="numpy")
@@ -137,16 +145,16 @@ def ring_kernel(kind, r, rp, h):
     if d >= 2.0 * h:
         return 0.0, 0.0, 0.0
     two_pi = 2.0 * math.pi
-    if r < _TINY * h or rp < _TINY * h:
-        far = rp if r < _TINY * h else r
+    if r < TINY * h or rp < TINY * h:
+        far = rp if r < TINY * h else r
         value = two_pi * wd(kind, 2, far, h)
         slope = two_pi * dwd(kind, 2, far, h)
-        if r < _TINY * h:
+        if r < TINY * h:
             return value, 0.0, slope
         return value, slope, 0.0
     if (r + rp) ** 2 >= 8.0 * h * h:
         return _ring_far(kind, r, rp, h)
-    norm = sigma(kind, 2) / (h * h)
+    norm = SIGMA[kind, 1] / (h * h)
     value = 0.0
     k_r = 0.0
     k_rp = 0.0
@@ -163,9 +171,10 @@ def ring_kernel(kind, r, rp, h):
                 s = math.sqrt(max(r * r + rp * rp - 2.0 * r * rp * cphi, 0.0))
                 q = s / h
                 wgt = half * _GL12_W[n]
-                value += wgt * shape(kind, 2, q)
+                f, df = shape(kind, 2, q)
+                value += wgt * f
                 if s > 0.0:
-                    slope = shape_derivative(kind, 2, q) / (h * s)
+                    slope = df / (h * s)
                     k_r += wgt * slope * (r - rp * cphi)
                     k_rp += wgt * slope * (rp - r * cphi)
     # (1/pi) * integral, times 2 pi for the full ring
@@ -183,7 +192,7 @@ def _ring_far(kind, r, rp, h):
     diff = r - rp
     d2 = diff * diff
     four_rr = 4.0 * r * rp
-    norm = sigma(kind, 2) / (h * h)
+    norm = SIGMA[kind, 1] / (h * h)
     value = 0.0
     k_r = 0.0
     k_rp = 0.0
@@ -201,10 +210,10 @@ def _ring_far(kind, r, rp, h):
                 s = math.sqrt(d2 + y * y)
                 g = four_rr - y * y
                 root = math.sqrt(g)
-                w = shape(kind, 2, s / h)
+                w, dw = shape(kind, 2, s / h)
                 wgt = half * _GL8_W[n] / root
                 value += wgt * w
-                radial = shape_derivative(kind, 2, s / h) / (h * s) if s > 0.0 else 0.0
+                radial = dw / (h * s) if s > 0.0 else 0.0
                 k_r += wgt * (radial * diff - 2.0 * rp * w / g)
                 k_rp += wgt * (-radial * diff - 2.0 * r * w / g)
     # (2/pi) * integral, times 2 pi for the full ring
@@ -212,8 +221,10 @@ def _ring_far(kind, r, rp, h):
 
 
 @njit(cache=True, error_model="numpy")
-def axis_kernel(nu, kind, r, rp, h):
-    """Averaged kernel K(r, r'; h) with full angle, and (dK/dr, dK/dr'), for nu = 1 or 2."""
+def averaged_kernel(nu, kind, r, rp, h):
+    """Averaged kernel K(r, r'; h) with full angle, and (dK/dr, dK/dr'), for nu = 2 (shell) or 1 (ring)."""
     if nu == 2:
         return shell_kernel(kind, r, rp, h)
-    return ring_kernel(kind, r, rp, h)
+    if nu == 1:
+        return ring_kernel(kind, r, rp, h)
+    return np.nan, np.nan, np.nan

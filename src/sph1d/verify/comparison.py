@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from sph1d.analysis import l1_norm, smoothed
+from sph1d.verify.analysis import l1_norm, smoothed
 from sph1d.config import Config, to_toml
 from sph1d.problems import get_problem
 from sph1d.state import ParticleState
@@ -23,7 +23,7 @@ from sph1d.state import ParticleState
 log = logging.getLogger(__name__)
 
 REFERENCE_SCHEME = "lagrange2"
-REFERENCE_RIEMANN = "hllc"  # as accurate as the exact solver on Sod and Woodward-Colella, 3.4 times faster
+REFERENCE_RIEMANN = "hllc"  # the faster Riemann solver, as accurate as the exact one here (docs/reference.md)
 
 
 @dataclass

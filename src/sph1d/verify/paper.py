@@ -18,7 +18,7 @@ import numpy as np
 
 from sph1d.config import Config, apply_overrides
 from sph1d.problems import load_config
-from sph1d.studies import convergence_study, write_convergence_csv
+from sph1d.verify.studies import convergence_study, write_convergence_csv
 
 
 @dataclass
@@ -39,7 +39,7 @@ def _scaled(config: Config, scale: float, n: int | None = None, floor: int = 20)
 
 
 def _run(config: Config):
-    from sph1d.simulation import Simulation
+    from sph1d.engine.simulation import Simulation
 
     simulation = Simulation(config)
     return simulation, simulation.run()
@@ -48,11 +48,7 @@ def _run(config: Config):
 def _figure(outdir: Path, name: str, states, references, fields=None, xlabel="r") -> str:
     from sph1d.plotting import profile_figure
 
-    fig = profile_figure(states, references, fields=fields, xlabel=xlabel)
-    fig.savefig(outdir / name)
-    import matplotlib.pyplot as plt
-
-    plt.close(fig)
+    profile_figure(states, references, fields=fields, xlabel=xlabel).savefig(outdir / name)
     return name
 
 
@@ -110,7 +106,7 @@ def profile_section(title, problem, outdir, scale, *, nu=None, sizes=None, times
             compared = simulation.compare(state)
             if compared is not None and (n == (sizes or [base.particles.n])[-1]):
                 comparison, profile, error = compared
-                references.append((profile, f"{comparison.label}" + (f", t = {t:g}" if len(wanted) > 1 else "")))
+                references.append((profile, comparison.label))
                 section.rows.append((f"L1(ρ), N = {config.particles.n}, t = {t:g}", "—", f"{error:.3e}"))
         energy = f", energy {result.balance.energy_imbalance:+.2e}" if result.energy_uses else ""
         section.rows.append((f"run, N = {config.particles.n}", "—", f"{result.steps} steps, {result.wall_time:.1f} s{energy}"))
@@ -177,9 +173,9 @@ def build_report(outdir: str | Path, *, scale: float = 1.0, grid_schemes=("godun
 
     def guderley_times(results):
         config, simulation, result = results[-1]
-        from sph1d.problems.guderley import _solver
+        from sph1d.problems import guderley
 
-        solver = _solver(config)
+        solver = guderley.exact_solution(config, simulation.initial)
         return ("focusing; reflected shock at the piston", "0.5958; 0.7895",
                 f"{solver.info(0.0)['t_focus']:.4f}; {solver.reflected_shock_arrival(config.geometry.r_max):.4f} "
                 "(exact solution; no time scale gives both printed values, see docs/exact_guderley.md)")

@@ -11,17 +11,23 @@
 - ``periodic``: planar only, both ends together.
 
 Each boundary knows its ghost kind for :mod:`sph1d.sph.ghosts` and its
-position and velocity at any time.
+position and velocity at any time.  The registry ``BOUNDARIES`` is bound to
+the names of :data:`sph1d.names.BOUNDARIES`; :func:`boundary_from_config`
+builds an end from the ``[boundaries]`` section.
 """
 
 from __future__ import annotations
 
+import csv
 import math
+from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
-from sph1d.sph.ghosts import MIRROR, NO_GHOSTS, PERIODIC
+from sph1d import names
+from sph1d.config import Config, ConfigError
+from sph1d.sph.layout import MIRROR, NO_GHOSTS, PERIODIC
 
 
 class Boundary:
@@ -172,12 +178,65 @@ def _integral_of_linear_table(table: np.ndarray, a: float, b: float) -> float:
 
 
 BOUNDARIES = {cls.name: cls for cls in (Wall, Piston, Centre, Free, Periodic)}
+names.BOUNDARIES.require(BOUNDARIES, "the boundaries of sph1d.model.boundaries")
 
 
-def make_boundary(kind: str, x0: float, velocity=None, t0: float = 0.0) -> Boundary:
-    """Build a boundary by registry name; ``velocity`` is used by pistons only."""
-    if kind not in BOUNDARIES:
-        raise ValueError(f"boundary {kind!r} is not one of {', '.join(BOUNDARIES)}")
-    if kind == "piston":
-        return Piston(x0, 0.0 if velocity is None else velocity, t0=t0)
-    return BOUNDARIES[kind](x0)
+def boundary_from_config(config: Config, side: str, velocity=None, problem=None) -> Boundary:
+    """The boundary at one end (side 'left' or 'right') of a configuration.
+
+    A piston's velocity comes from ``velocity`` (a callable of t), else from
+    ``boundaries.<side>_velocity``: a number, a [[t, U], ...] table, a CSV
+    file of (t, U) rows, or 'problem' (the ``piston`` hook of the problem
+    module ``problem``).
+    """
+    b, g = config.boundaries, config.geometry
+    kind = getattr(b, side)
+    x0 = g.r_min if side == "left" else g.r_max
+    setting = getattr(b, f"{side}_velocity")
+    if kind != "piston":
+        if velocity is not None or setting not in (0, 0.0):
+            raise ConfigError(f"boundaries.{side}_velocity = {setting!r} is set, but boundaries.{side} = {kind!r} is not a piston")
+        boundary = BOUNDARIES[kind](x0)
+    elif velocity is not None:
+        boundary = Piston(x0, velocity, t0=config.time.t_start)
+    elif setting == "problem":
+        if problem is None or not hasattr(problem, "piston"):
+            name = config.problem.name
+            raise ConfigError(f"boundaries.{side}_velocity = 'problem', but problem {name!r} prescribes no piston")
+        velocity, position = problem.piston(config, side)
+        boundary = Piston(x0, velocity, t0=config.time.t_start, position=position)
+    else:
+        try:
+            boundary = Piston(x0, _piston_table(side, setting), t0=config.time.t_start)
+        except ValueError as err:
+            raise ConfigError(f"boundaries.{side}_velocity = {setting!r}: {err}") from None
+    try:
+        boundary.check(g.nu, side)
+    except ValueError as err:
+        raise ConfigError(str(err)) from None
+    return boundary
+
+
+def _piston_table(side: str, setting):
+    """A constant, a [[t, U], ...] table, or the table in a CSV file."""
+    if isinstance(setting, (int, float, list)):
+        return setting
+    path = Path(setting)
+    if not path.is_file():
+        raise ConfigError(f"boundaries.{side}_velocity = {setting!r}: no such table file (CSV with columns t,U)")
+    with path.open() as fh:
+        rows = [row for row in csv.reader(fh) if row and not row[0].lstrip().startswith("#")]
+    try:
+        if rows and not _is_number(rows[0][0]):
+            rows = rows[1:]
+        return [[float(t), float(u)] for t, u, *rest in rows]
+    except ValueError:
+        raise ConfigError(f"boundaries.{side}_velocity = {setting!r}: rows must be 't,U' numbers") from None
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True

@@ -14,13 +14,17 @@ Contract of an integrator (a class with no state of its own):
 3. it never modifies ``state`` in place.
 
 The state vector is (r, u, e, rho); dr/dt = u + drift (XSPH), the other
-rates come from :meth:`sph1d.scheme.SPHScheme.rates`.  With summation
+rates come from :meth:`sph1d.engine.scheme.SPHScheme.rates`.  With summation
 density rho is recomputed from positions and its integrated value unused.
+The registry is bound to the names of :data:`sph1d.names.INTEGRATORS`; the
+fused step (:mod:`sph1d.sph.fused`) does the same arithmetic as ``euler``
+and ``leapfrog`` in one compiled call.
 """
 
 from __future__ import annotations
 
-from sph1d.scheme import Rates, SPHScheme
+from sph1d import names
+from sph1d.engine.scheme import Rates, SPHScheme
 from sph1d.state import ParticleState
 
 
@@ -120,3 +124,4 @@ class RK2:
 
 
 INTEGRATORS = {cls.name: cls for cls in (Euler, Leapfrog, RK2)}
+names.INTEGRATORS.require(INTEGRATORS, "the integrators of sph1d.engine.integrators")

@@ -1,0 +1,241 @@
+"""The fast pair loops: tiles of particles, summed offset-major so that the compiler vectorises them.
+
+With the particles sorted, the neighbours of i are i + k for a few offsets
+k.  Instead of looping over i and then over its window (the gather loop of
+:mod:`sph1d.sph.gather`), the pairs of a tile of particles are summed by
+looping over k outside and over the tile's i inside.  The inner loop then
+reads contiguous, shifted rows of the packed array X and writes one row of
+the output, without branches (the kernels have no case distinction, the
+pair test selects the term), so the compiler turns it into SIMD code.  For
+each i the offsets still run from the leftmost to the rightmost neighbour,
+so every sum adds the same terms in the same order as the gather loop, and
+non-interacting pairs add exact zeros.  The offset range of a tile is
+bounded by the reach of its particles, and each offset's span of
+interacting i is found first (:func:`sph1d.sph.neighbours.spans`).
+
+Vectorised: the classical pairs (the paper's formulation away from the
+axis, and every planar pair), and the sphere's averaged-kernel pairs with
+the cubic spline (the Omang formulation's default in a sphere).  Every
+other particle is summed by the gather loop over its window.  The per-pair
+physics is that of :func:`sph1d.sph.physics.pair_terms` and
+:func:`~sph1d.sph.physics.density_term`, inlined.
+"""
+
+from __future__ import annotations
+
+from numba import njit, uint64
+
+from sph1d.sph.gather import density_row, ghost_power, rates_row
+from sph1d.sph.kernels import CUBIC
+from sph1d.sph.layout import QE, QPL, QPR, QRHO, QU, QV, QX, XC, XH, XM, XMU, XR
+from sph1d.sph.averaged import shell_kernel
+from sph1d.sph.physics import (
+    OMANG, averaged_density_term, averaged_terms, classical_density_term, classical_terms, load_pair, near_axis,
+    pair_h, sound_signal,
+)
+
+TILE = 512  # real particles per tile of the loops (the unit of work of a thread)
+SPAN_OFFSETS = 16  # offsets whose spans a tile keeps from the density to the rates
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _classical_offset(X, Q, first, lo, hi, k, P, nu, xsph_on):
+    """Add the classical terms of the neighbours i + k to the rows of the real particles i = lo..hi-1.
+
+    ``nu`` and ``xsph_on`` are literals at the call: the compiler drops the
+    divisions by r^nu = 1 of the planar case and the unused XSPH terms.
+    """
+    kind = P.kernel
+    i0 = uint64(lo)
+    j0 = uint64(lo + k)
+    o0 = uint64(lo - first)
+    for t in range(uint64(hi - lo)):
+        i = i0 + t
+        j = j0 + t
+        o = o0 + t
+        near, t_rho, t_u, t_e, t_x, v = classical_terms(load_pair(X, i, j, nu), P, Q[QV, o], nu, kind)
+        Q[QRHO, o] += t_rho if near else 0.0
+        Q[QU, o] += t_u if near else 0.0
+        Q[QE, o] += t_e if near else 0.0
+        if xsph_on:
+            Q[QX, o] += t_x if near else 0.0
+        Q[QV, o] = v
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _averaged_offset(X, Q, first, lo, hi, k, P, same, xsph_on):
+    """Like :func:`_classical_offset` for the sphere's averaged-kernel pairs (cubic spline, inlined).
+
+    ``same`` (a literal): k = 0, the self pair of each shell.
+    """
+    i0 = uint64(lo)
+    j0 = uint64(lo + k)
+    o0 = uint64(lo - first)
+    for t in range(uint64(hi - lo)):
+        i = i0 + t
+        j = j0 + t
+        o = o0 + t
+        p = load_pair(X, i, j, 2)
+        kval, k_i, k_j = shell_kernel(CUBIC, p.ri, p.rj, pair_h(p.hi, p.hj))
+        near, t_rho, t_u, t_e, t_x, v = averaged_terms(p, P, Q[QV, o], same, 2, CUBIC, k_i, k_j)
+        Q[QRHO, o] += t_rho if near else 0.0
+        Q[QU, o] += t_u if near else 0.0
+        Q[QE, o] += t_e if near else 0.0
+        if xsph_on and not same:
+            Q[QX, o] += t_x if near else 0.0
+        Q[QV, o] = v
+
+
+@njit(cache=True, error_model="numpy")
+def _clear_rates(X, Q, first, a, b, P):
+    """Start the sums of Q for the particles a..b-1: zero rates, the signal speed c_i (1 + 1.2 alpha)."""
+    for i in range(a, b):
+        o = i - first
+        Q[QRHO, o] = 0.0
+        Q[QU, o] = 0.0
+        Q[QE, o] = 0.0
+        Q[QX, o] = 0.0
+        Q[QV, o] = sound_signal(P, X[XC, i])
+
+
+@njit(cache=True, error_model="numpy")
+def _classical_tile(X, Q, spans, first, a, b, k_max, P):
+    """Classical rates of the real particles a..b-1 (indices of X), offset-major.
+
+    Writes Q[QRHO..QV, i - first]; every row gets the terms of its
+    neighbours in ascending order, as in the gather loop.  ``spans[0, k + k_max]``
+    .. ``spans[1, k + k_max]`` are the i that interact with i + k.
+    """
+    _clear_rates(X, Q, first, a, b, P)
+    xsph_on = P.xsph != 0.0
+    for k in range(-k_max, k_max + 1):
+        lo = spans[0, k + k_max]
+        hi = spans[1, k + k_max]
+        if k == 0 or hi <= lo:
+            continue
+        # literal flags: the compiler drops the divisions by r^nu = 1 and the unused XSPH terms
+        if P.nu == 0 and xsph_on:
+            _classical_offset(X, Q, first, lo, hi, k, P, 0, True)
+        elif P.nu == 0:
+            _classical_offset(X, Q, first, lo, hi, k, P, 0, False)
+        elif xsph_on:
+            _classical_offset(X, Q, first, lo, hi, k, P, P.nu, True)
+        else:
+            _classical_offset(X, Q, first, lo, hi, k, P, P.nu, False)
+
+
+@njit(cache=True, error_model="numpy")
+def _averaged_tile(X, Q, spans, first, a, b, k_max, P):
+    """Rates of the real particles a..b-1 with the sphere's averaged kernel (cubic), offset-major."""
+    _clear_rates(X, Q, first, a, b, P)
+    xsph_on = P.xsph != 0.0
+    for k in range(-k_max, k_max + 1):
+        lo = spans[0, k + k_max]
+        hi = spans[1, k + k_max]
+        if hi <= lo:
+            continue
+        if k == 0:  # (literal flags, as in _classical_tile)
+            _averaged_offset(X, Q, first, lo, hi, k, P, True, False)
+        elif xsph_on:
+            _averaged_offset(X, Q, first, lo, hi, k, P, False, True)
+        else:
+            _averaged_offset(X, Q, first, lo, hi, k, P, False, False)
+
+
+@njit(cache=True, error_model="numpy")
+def _classical_density_tile(X, rho, spans, first, a, b, k_max, kind):
+    """rho_i = sum_j mu_j W(r_i - r_j; h_ij) for the real particles a..b-1, offset-major."""
+    for i in range(a, b):
+        rho[i - first] = 0.0
+    for k in range(-k_max, k_max + 1):
+        lo = spans[0, k + k_max]
+        hi = spans[1, k + k_max]
+        i0 = uint64(lo)
+        j0 = uint64(lo + k)
+        o0 = uint64(lo - first)
+        for t in range(uint64(max(hi - lo, 0))):
+            i = i0 + t
+            j = j0 + t
+            rho[o0 + t] += classical_density_term(X[XR, i] - X[XR, j], pair_h(X[XH, i], X[XH, j]), X[XMU, j], kind)
+
+
+@njit(cache=True, error_model="numpy")
+def _averaged_density_tile(X, rho, spans, first, a, b, k_max):
+    """rho_i = sum_j m_j K(r_i, r_j; h_ij) with the sphere's averaged kernel (cubic, inlined), offset-major."""
+    for i in range(a, b):
+        rho[i - first] = 0.0
+    for k in range(-k_max, k_max + 1):
+        lo = spans[0, k + k_max]
+        hi = spans[1, k + k_max]
+        i0 = uint64(lo)
+        j0 = uint64(lo + k)
+        o0 = uint64(lo - first)
+        for t in range(uint64(max(hi - lo, 0))):
+            i = i0 + t
+            j = j0 + t
+            ri, rj, hij = X[XR, i], X[XR, j], pair_h(X[XH, i], X[XH, j])
+            rho[o0 + t] += averaged_density_term(ri - rj, hij, X[XM, j], shell_kernel(CUBIC, ri, rj, hij)[0])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _averaged_vector(P):
+    """The sphere's averaged-kernel pairs of the Omang formulation, cubic spline: vectorised."""
+    return P.vector and P.nu == 2 and P.kernel == CUBIC and P.formulation == OMANG
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _classical_vector(P):
+    """Classical pairs (the paper's formulation, every planar pair): vectorised."""
+    return P.vector and not (P.nu > 0 and P.formulation == OMANG)
+
+
+@njit(cache=True, error_model="numpy")
+def tile_density(X, rho, spans, nx, first, a, b, k_max, P):
+    """Summation density of the real particles a..b-1 (real indices) into rho[a..b-1]."""
+    if _averaged_vector(P):
+        _averaged_density_tile(X, rho, spans, first, first + a, first + b, k_max)
+        return
+    if _classical_vector(P):
+        _classical_density_tile(X, rho, spans, first, first + a, first + b, k_max, P.kernel)
+        if P.nu == 0:
+            return
+        for i in range(first + a, first + b):
+            if near_axis(P, X[XR, i], X[XH, i]):
+                rho[i - first] = density_row(X, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, True, P)
+        return
+    for i in range(first + a, first + b):
+        axis_i = near_axis(P, X[XR, i], X[XH, i])
+        rho[i - first] = density_row(X, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, axis_i, P)
+
+
+@njit(cache=True, error_model="numpy")
+def tile_rates(X, Q, spans, nx, first, last, a, b, k_max, P):
+    """Rates of the real particles a..b-1 (real indices) into Q; returns their ghost power (left, right)."""
+    classical = _classical_vector(P)
+    averaged = _averaged_vector(P)
+    if classical:
+        _classical_tile(X, Q, spans, first, first + a, first + b, k_max, P)
+    elif averaged:
+        _averaged_tile(X, Q, spans, first, first + a, first + b, k_max, P)
+    if (P.nu > 0 or not classical) and not averaged:
+        for i in range(first + a, first + b):
+            axis_i = near_axis(P, X[XR, i], X[XH, i])
+            if axis_i or not classical:
+                rates_row(X, Q, i - first, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, axis_i, P)
+    for o in range(a, b):
+        Q[QX, o] = P.xsph * Q[QX, o]
+        Q[QPL, o] = 0.0
+        Q[QPR, o] = 0.0
+    if not P.uses_energy:
+        for o in range(a, b):
+            Q[QE, o] = 0.0
+    # the particles that can see a ghost (within k_max of an end)
+    power_left = 0.0
+    power_right = 0.0
+    for i in range(first + a, first + b):
+        if i < first + k_max or i >= last - k_max:
+            ghost_power(X, Q, i - first, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, first, last,
+                        near_axis(P, X[XR, i], X[XH, i]), P)
+            power_left += Q[QPL, i - first]
+            power_right += Q[QPR, i - first]
+    return power_left, power_right

@@ -1,0 +1,223 @@
+"""The plain, the fused and the block steps compute the same numbers: cases generated from the registries.
+
+Every combination of geometry, kernel, formulation, integrator and pair of
+ends that the configuration accepts (from :mod:`sph1d.names`, so a new name
+is covered the day it is added), with the equation of state and XSPH
+rotating through their choices, runs a few steps on each path that can run
+it:
+
+- plain (the gather loops between the integrators of engine.integrators)
+  against fused (one compiled call per step): every array bit for bit, the
+  ghost work to round-off (summed in another order);
+- block time steps on one level (a step shorter than every particle's
+  limit, so that every chunk is active at every substep) against the global
+  leapfrog with that step: bit for bit.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numba
+import numpy as np
+import pytest
+
+import sph1d
+from sph1d import names
+from sph1d.config import ConfigError
+from sph1d.engine.scheme import SPHScheme
+from sph1d.engine.steppers import BlockStepper, FusedStepper, PlainStepper
+from sph1d.model.setup import physical_setup
+
+FIELDS = ("r", "u", "e", "rho", "p", "c", "h")
+RATES = ("du", "de", "drift", "vsig", "compression")
+STEPS = 5
+N = 40
+
+
+def _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph):
+    r_min = 0.0 if (left == "centre" or nu == 0) else 1.0
+    r_max, middle = r_min + 1.0, r_min + 0.5
+    if eos == "isothermal":
+        regions = f"[{{r_max={middle}, density=1.0, velocity=0.0}}, {{r_max={r_max}, density=0.5, velocity=-0.3}}]"
+    else:
+        regions = (f"[{{r_max={middle}, density=1.0, velocity=0.0, pressure=1.0}}, "
+                   f"{{r_max={r_max}, density=0.5, velocity=-0.3, pressure=0.4}}]")
+    return [
+        f"geometry.r_min={r_min}", f"geometry.r_max={r_max}", f"initial.regions={regions}",
+        f"sph.kernel={kernel}", f"sph.formulation={formulation}", f"time.integrator={integrator}",
+        f"boundaries.left={left}", f"boundaries.right={right}", f"eos.kind={eos}", f"sph.xsph={xsph}",
+        f"boundaries.left_velocity={0.2 if left == 'piston' else 0.0}",
+        f"boundaries.right_velocity={-0.2 if right == 'piston' else 0.0}",
+        "eos.p_inf=0.1", "problem.compare=none", "engine.threads=1", "time.block_size=16",
+    ]
+
+
+def _generate():
+    """Every accepted combination; EOS and XSPH rotate so that each of their values is paired with each path."""
+    cases = []
+    rotation = itertools.cycle(itertools.product(names.EOS, (0.0, 0.5)))
+    for nu, kernel, formulation, integrator, left, right in itertools.product(
+            (0, 1, 2), names.KERNELS, names.FORMULATIONS, names.INTEGRATORS, names.BOUNDARIES, names.BOUNDARIES):
+        if nu == 0 and formulation != names.FORMULATIONS.name(0):
+            continue  # for nu = 0 the formulations are the same scheme
+        eos, xsph = next(rotation)
+        overrides = _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph)
+        try:
+            sph1d.load_config("custom", nu=nu, n=N, overrides=overrides)
+        except ConfigError:
+            continue  # a combination the configuration refuses (e.g. a centre on the right)
+        cases.append(pytest.param(nu, overrides, id=f"nu{nu}-{kernel}-{formulation}-{integrator}-{left}-{right}-{eos}"))
+    return cases
+
+
+CASES = _generate()
+
+
+def _runs_on(stepper, case) -> bool:
+    """Whether ``stepper`` (a stepper class) can run a generated case."""
+    nu, overrides = case.values
+    config = sph1d.load_config("custom", nu=nu, n=N, overrides=overrides)
+    setup = physical_setup(config)
+    scheme = SPHScheme(nu, setup.eos, setup.left, setup.right, config.sph, integrator=config.time.integrator)
+    return not stepper.unsupported(scheme, config.time.integrator)
+
+
+FUSED_CASES = [case for case in CASES if _runs_on(FusedStepper, case)]
+BLOCK_CASES = [case for case in CASES if _runs_on(BlockStepper, case)]
+
+
+def test_the_cases_cover_every_registered_name():
+    seen = {key: set() for key in ("sph.kernel", "sph.formulation", "time.integrator", "boundaries.left",
+                                   "boundaries.right", "eos.kind")}
+    for case in CASES:
+        for item in case.values[1]:
+            key, value = item.split("=", 1)
+            if key in seen:
+                seen[key].add(value)
+    assert seen["sph.kernel"] == set(names.KERNELS)
+    assert seen["sph.formulation"] == set(names.FORMULATIONS)
+    assert seen["time.integrator"] == set(names.INTEGRATORS)
+    assert seen["boundaries.left"] | seen["boundaries.right"] == set(names.BOUNDARIES)
+    assert seen["eos.kind"] == set(names.EOS)
+    assert FUSED_CASES and BLOCK_CASES
+
+
+def _simulation(nu, overrides, *extra):
+    return sph1d.Simulation(sph1d.load_config("custom", nu=nu, n=N, overrides=[*overrides, *extra]))
+
+
+def _same(a, b, what):
+    for name in FIELDS:
+        assert np.array_equal(getattr(a, name), getattr(b, name)), f"{what}: {name}"
+
+
+@pytest.mark.parametrize("nu,overrides", FUSED_CASES)
+def test_plain_and_fused_steps_are_the_same(nu, overrides):
+    plain = _simulation(nu, overrides, "engine.path=plain")
+    fused = _simulation(nu, overrides, "engine.path=fused")
+    one, two = plain.stepper, fused.stepper
+    assert isinstance(one, PlainStepper) and isinstance(two, FusedStepper)
+    a, rates_a = plain.state, plain.rates
+    b, rates_b = fused.state, fused.rates
+    work_a = work_b = 0.0
+    for _ in range(STEPS):
+        limit_a, limit_b = one.time_step(a, rates_a), two.time_step(b, rates_b)
+        assert (limit_a.dt, limit_a.criterion, limit_a.particle) == (limit_b.dt, limit_b.criterion, limit_b.particle)
+        a, rates_a, (left_a, right_a), _ = one.step(a, rates_a, limit_a.dt)
+        b, rates_b, (left_b, right_b), suspect = two.step(b, rates_b, limit_b.dt)
+        _same(a, b, "fused")
+        for name in RATES:
+            assert np.array_equal(getattr(rates_a, name), getattr(rates_b, name)), name
+        work_a += left_a + right_a
+        work_b += left_b + right_b
+    assert abs(work_b - work_a) <= 1e-12 * abs(a.total_energy())
+
+
+@pytest.mark.parametrize("nu,overrides", BLOCK_CASES)
+def test_block_steps_on_one_level_are_the_global_leapfrog(nu, overrides):
+    glob = _simulation(nu, overrides, "engine.path=fused")
+    block = _simulation(nu, overrides, "time.stepping=block")
+    one, blocks = glob.stepper, block.stepper
+    assert isinstance(blocks, BlockStepper)
+    dt = 0.25 * one.time_step(glob.state, glob.rates).dt  # below every particle's limit: one level
+    a, rates_a = glob.state, glob.rates
+    blocks.start(block.state, block.rates)
+    t = block.state.t
+    for _ in range(STEPS):
+        t_next = t + dt
+        a, rates_a, _, _ = one.step(a, rates_a, t_next - t)  # the step the block steps take, to the last bit
+        done = blocks.advance(t_next, dt, 0.0)
+        t = t_next
+        assert done.limit == "finest level 0" and done.steps == 1
+        _same(a, done.state, "block")
+
+
+@pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two threads")
+@pytest.mark.parametrize("problem,nu,overrides", [
+    ("blast", 0, []),
+    ("sod", 2, ["sph.formulation=paper"]),
+    ("sod", 1, []),
+    ("custom", 2, ["geometry.r_min=1.0", "geometry.r_max=2.0", "boundaries.left=wall", "boundaries.right=piston",
+                   "boundaries.right_velocity=-0.3", "initial.regions=[{r_max=2.0, density=1.0, pressure=1.0}]"]),
+])
+def test_threaded_step_equals_the_serial_one(problem, nu, overrides):
+    """Tiles of 512 particles: 3000 particles are six tiles on two threads."""
+    runs = []
+    for threads in (1, 2):
+        config = sph1d.load_config(problem, nu=nu, n=3000, overrides=[
+            *overrides, "problem.compare=none", "time.stepping=global", f"engine.threads={threads}"])
+        simulation = sph1d.Simulation(config)
+        assert simulation.stepper.threads == threads
+        state, rates, stepper = simulation.state, simulation.rates, simulation.stepper
+        works = []
+        for _ in range(20):
+            dt = stepper.time_step(state, rates).dt
+            state, rates, work, _ = stepper.step(state, rates, dt)
+            works.append(work)
+        runs.append((state.copy(), works))
+    _same(runs[0][0], runs[1][0], "threads")
+    assert runs[0][1] == runs[1][1]
+
+
+def test_a_whole_run_is_the_same_on_both_paths():
+    runs = {}
+    for path in ("plain", "fused"):
+        config = sph1d.load_config("sod", nu=2, n=150, overrides=["problem.compare=none", "time.t_end=0.1",
+                                                                f"engine.path={path}"])
+        simulation = sph1d.Simulation(config)
+        runs[path] = simulation.run()
+        assert simulation.stepper.name == path
+    assert runs["plain"].steps == runs["fused"].steps > 40
+    _same(runs["plain"].final, runs["fused"].final, "run")
+    assert math.isclose(runs["plain"].balance.energy_imbalance, runs["fused"].balance.energy_imbalance,
+                        rel_tol=1e-9, abs_tol=1e-15)
+
+
+def test_the_stepper_is_chosen_by_what_it_supports():
+    def stepper(*overrides, n=100):
+        return sph1d.Simulation(sph1d.load_config("sod", n=n, overrides=list(overrides))).stepper
+
+    assert isinstance(stepper(), FusedStepper) and stepper().threads == 1
+    assert isinstance(stepper("engine.path=plain"), PlainStepper)
+    for unsupported in ("sph.density=continuity", "sph.smoothing=mass", "time.integrator=rk2"):
+        assert isinstance(stepper(unsupported), PlainStepper)
+        with pytest.raises(ConfigError, match="does not support"):
+            stepper(unsupported, "engine.path=fused")
+    if numba.config.NUMBA_NUM_THREADS >= 2:
+        assert stepper("engine.parallel_from=100").threads == numba.config.NUMBA_NUM_THREADS
+        assert stepper("engine.parallel_from=101").threads == 1
+    assert stepper("engine.threads=1", "engine.parallel_from=10").threads == 1
+
+
+def test_a_failing_fused_step_reports_like_the_plain_path():
+    """A density that goes non-positive is caught by the compiled checks and reported by Simulation._check."""
+    messages = {}
+    for path in ("plain", "fused"):
+        config = sph1d.load_config("sod", n=50, overrides=[f"engine.path={path}", "time.courant=1.0", "time.force_factor=1.0",
+                                                          "sph.alpha=0.0", "sph.beta=0.0", "problem.compare=none"])
+        with pytest.raises(sph1d.SimulationError) as info:
+            sph1d.run(config)
+        messages[path] = str(info.value)
+    assert messages["plain"] == messages["fused"]
