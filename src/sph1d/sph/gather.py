@@ -14,12 +14,15 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from sph1d.sph.layout import QE, QPL, QPR, QRHO, QU, QV, QX, RATE_ROWS, XC, XH, XM, XR, XU
+from sph1d.sph.layout import QE, QPL, QPR, QRHO, QU, QV, QX, RATE_ROWS, XC, XH, XM, XMU, XR, XU
 from sph1d.sph.neighbours import neighbour_windows
-from sph1d.sph.physics import density_term, interact, near_axis, pair_terms, sound_signal
+from sph1d.sph.physics import (
+    classical_density_term, classical_terms, density_term, interact, load_pair, near_axis, pair_h, pair_terms,
+    sound_signal,
+)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def rates_row(X, Q, o, i, jlo, jhi, axis_i, P):
     """The rates of particle i of X over the neighbours jlo..jhi (inclusive), into column o of Q."""
     s_rho = 0.0
@@ -30,7 +33,10 @@ def rates_row(X, Q, o, i, jlo, jhi, axis_i, P):
     for j in range(jlo, jhi + 1):
         if (j == i and not axis_i) or not interact(X[XR, i] - X[XR, j], 0.5 * (X[XH, i] + X[XH, j])):
             continue
-        near, t_rho, t_u, t_e, t_x, v = pair_terms(X, i, j, P, v, axis_i, j == i)
+        if axis_i:  # a call: the averaged kernel is compiled once
+            near, t_rho, t_u, t_e, t_x, v = pair_terms(X, i, j, P, v, axis_i, j == i)
+        else:  # inlined: a call per classical pair would cost more than its terms
+            near, t_rho, t_u, t_e, t_x, v = classical_terms(load_pair(X, i, j, P.nu), P, v, P.nu, P.kernel)
         s_rho += t_rho
         s_u += t_u
         s_e += t_e
@@ -43,7 +49,7 @@ def rates_row(X, Q, o, i, jlo, jhi, axis_i, P):
     Q[QV, o] = v
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def ghost_power(X, Q, o, i, jlo, jhi, first, last, axis_i, P):
     """m_i (u_i du_i + de_i) due to the ghosts beyond each end (j < first, j >= last), into Q[QPL, QPR]."""
     gl_u = 0.0
@@ -67,12 +73,19 @@ def ghost_power(X, Q, o, i, jlo, jhi, first, last, axis_i, P):
     Q[QPR, o] = mi * (ui * gr_u + gr_e)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def density_row(X, i, jlo, jhi, axis_i, P):
     """The summation density of particle i of X over the neighbours jlo..jhi (inclusive)."""
     s = 0.0
-    for j in range(jlo, jhi + 1):
-        s += density_term(X, i, j, P, axis_i)
+    if axis_i:
+        for j in range(jlo, jhi + 1):
+            s += density_term(X, i, j, P, axis_i)
+    else:
+        for j in range(jlo, jhi + 1):
+            d = X[XR, i] - X[XR, j]
+            hij = pair_h(X[XH, i], X[XH, j])
+            if interact(d, hij):  # (the window reaches further than most pairs)
+                s += classical_density_term(d, hij, X[XMU, j], P.kernel)
     return s
 
 

@@ -200,8 +200,9 @@ def tile_density(X, rho, spans, nx, first, a, b, k_max, P):
         if P.nu == 0:
             return
         for i in range(first + a, first + b):
-            if near_axis(P, X[XR, i], X[XH, i]):
-                rho[i - first] = density_row(X, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, True, P)
+            axis_i = near_axis(P, X[XR, i], X[XH, i])
+            if axis_i:
+                rho[i - first] = density_row(X, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, axis_i, P)
         return
     for i in range(first + a, first + b):
         axis_i = near_axis(P, X[XR, i], X[XH, i])
