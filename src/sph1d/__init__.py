@@ -27,6 +27,7 @@ from sph1d.state import ParticleState  # noqa: E402
 
 # loaded on first use, so that importing sph1d loads neither numba nor h5py
 _LAZY = {
+    "RunInterrupted": "sph1d.engine.simulation",
     "RunResult": "sph1d.engine.simulation",
     "Simulation": "sph1d.engine.simulation",
     "SimulationError": "sph1d.engine.simulation",
@@ -39,7 +40,7 @@ _LAZY = {
 _SUBPACKAGES = ("engine", "exact", "model", "reference", "sph", "verify")
 
 if TYPE_CHECKING:
-    from sph1d.engine.simulation import RunResult, Simulation, SimulationError, run
+    from sph1d.engine.simulation import RunInterrupted, RunResult, Simulation, SimulationError, run
     from sph1d.io import read_run
     from sph1d.verify.comparison import Comparison, Profile, comparison_for
 
@@ -67,6 +68,7 @@ __all__ = [
     "PROBLEMS",
     "ParticleState",
     "Profile",
+    "RunInterrupted",
     "RunResult",
     "Simulation",
     "SimulationError",

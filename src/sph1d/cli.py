@@ -8,13 +8,16 @@
     sph1d paper [-o DIR]                every figure and table of the paper, and a report
     sph1d reference PROBLEM [...]       the grid reference solution as a table
 
-Exit codes: 0 success, 2 bad input, 3 a run that went bad.
+Exit codes: 0 success, 2 bad input, 3 a run that went bad, 4 a file that
+could not be written (or read), 128 + the signal's number for a run stopped by
+SIGINT (130) or SIGTERM (143).
 """
 
 from __future__ import annotations
 
 import argparse
 import logging
+import signal
 import sys
 from pathlib import Path
 
@@ -25,6 +28,7 @@ from sph1d.problems import PROBLEMS, default_config, load_config, parameter_docs
 
 EXIT_BAD_INPUT = 2
 EXIT_RUN_FAILED = 3
+EXIT_OUTPUT_FAILED = 4
 
 
 def _nu(text: str) -> int:
@@ -64,6 +68,8 @@ def build_parser() -> argparse.ArgumentParser:
     _config_args(run, "number of particles")
     run.add_argument("-o", "--outdir", default="out", help="output directory (default: out)")
     run.add_argument("--no-plot", action="store_true", help="do not draw the PNG figure")
+    run.add_argument("--overwrite", action="store_true",
+                     help="replace an earlier run's files of the same name (when this run ends)")
     run.add_argument("-q", "--quiet", action="store_true", help="no progress bar, summary only")
 
     exact = sub.add_parser("exact", help="write the exact solution of a problem as a table r,rho,u,p,e")
@@ -106,11 +112,38 @@ def main(argv: list[str] | None = None) -> int:
     if args.command in COMPILING and nothing_compiled():
         print("sph1d: first run of this version: compiling the SPH loops (once, about a minute) ...",
               file=sys.stderr, flush=True)
+    previous = signal.signal(signal.SIGTERM, _terminate) if _main_thread() else None
     try:
         return COMMANDS[args.command](args)
     except ConfigError as err:
         print(f"sph1d: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:  # the reader of stdout went away (sph1d show-config sod | head): stop quietly
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no second error at exit
+        return 128 + int(signal.SIGPIPE)
+    except OSError as err:  # a file that could not be written or read (io.OutputError among them)
+        print(f"sph1d: error: {err}", file=sys.stderr)
+        return EXIT_OUTPUT_FAILED
+    except KeyboardInterrupt as stop:
+        number = stop.args[0] if stop.args else signal.SIGINT
+        print(f"sph1d: stopped by {signal.Signals(number).name}", file=sys.stderr)
+        return 128 + int(number)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _terminate(number, frame):
+    """SIGTERM outside a run's own handling: stop as Ctrl-C does, through the same clean-up."""
+    raise KeyboardInterrupt(signal.SIGTERM)
+
+
+def _main_thread() -> bool:
+    import threading
+
+    return threading.current_thread() is threading.main_thread()
 
 
 # -- commands ----------------------------------------------------------------------
@@ -131,35 +164,83 @@ def cmd_show_config(args) -> int:
 
 
 def cmd_run(args) -> int:
-    from sph1d.engine.simulation import Simulation, SimulationError
-    from sph1d.io import SnapshotWriter, write_particles_csv
+    from sph1d.io import RunFiles
 
     config = load_config(args.source, nu=args.nu, n=args.n, t_end=args.t_end, overrides=args.set)
+    files = RunFiles(args.outdir, config.name, overwrite=args.overwrite)  # checked before anything compiles
+    try:
+        code, message = _run_into(files, config, args)
+    finally:
+        placed = files.finish()
+    if placed:
+        print(f"  wrote        {', '.join(map(str, placed))}", file=sys.stdout if code == 0 else sys.stderr)
+    if message:
+        print(f"sph1d: {message}", file=sys.stderr)
+    return code
+
+
+def _run_into(files, config, args) -> tuple[int, str]:
+    """Run ``config``, writing its snapshots, CSV and figure under the partial names of ``files``;
+    -> (exit code, message for stderr)."""
+    from sph1d.engine.simulation import RunInterrupted, Simulation, SimulationError
+    from sph1d.io import OutputError, SnapshotWriter, write_particles_csv
+
     simulation = Simulation(config)
-    outdir = Path(args.outdir)
-    name = config.name
-    h5_path, csv_path, png_path = (outdir / f"{name}{ext}" for ext in (".h5", ".csv", ".png"))
-    writer = SnapshotWriter(h5_path, config)
+    writer = SnapshotWriter(files.h5, config)
     progress = _Progress(config, quiet=args.quiet)
     try:
         result = simulation.run(on_snapshot=writer.write, on_step=progress.step)
+    except RunInterrupted as err:
+        progress.close()
+        number = 128 + int(getattr(signal, err.signal, signal.SIGINT))
+        try:
+            state = err.last_state
+            if state.t > writer.last_t:
+                writer.write(state, err.step)
+            write_particles_csv(files.partial[".csv"], state)
+            writer.close(f"interrupted: {err}")
+        except (OutputError, OSError) as failed:
+            files.partial[".csv"].unlink(missing_ok=True)  # never a truncated table
+            return number, f"{err}; then {failed}"
+        return number, f"{err}; the snapshots and the state of that step are kept"
+    except KeyboardInterrupt:  # a second Ctrl-C: at once
+        progress.close()
+        writer.close("interrupted: stopped by SIGINT during a step")
+        raise
     except SimulationError as err:
         progress.close()
         writer.close(f"failed: {err}")
-        print(f"sph1d: the run went bad: {err}", file=sys.stderr)
-        print(f"sph1d: the snapshots written before are in {h5_path}", file=sys.stderr)
-        return EXIT_RUN_FAILED
+        return EXIT_RUN_FAILED, f"the run went bad: {err}; the snapshots written before are kept"
+    except OutputError as err:
+        progress.close()
+        try:
+            writer.close(f"failed: {err}")
+        except OutputError:
+            pass
+        return EXIT_OUTPUT_FAILED, f"{err}; the snapshots written before are kept"
     progress.close()
-    writer.close("complete")
     final = result.final
-    write_particles_csv(csv_path, final)
+    try:
+        write_particles_csv(files.partial[".csv"], final)
+    except OSError as err:
+        files.partial[".csv"].unlink(missing_ok=True)  # never a truncated table
+        writer.close(f"failed: could not write the CSV: {err.strerror or err}")
+        return EXIT_OUTPUT_FAILED, f"could not write {files.final['.csv']}: {err.strerror or err}"
+    writer.close("complete")
+    try:
+        _summary(simulation, result, config, files, draw=not args.no_plot)
+    except OSError as err:
+        return EXIT_OUTPUT_FAILED, f"could not write {files.final['.png']}: {err.strerror or err}"
+    return 0, ""
 
+
+def _summary(simulation, result, config, files, draw: bool) -> None:
+    """Print the run's summary and its errors against the exact or reference solution; draw the figure."""
     comparison = simulation.comparison()
     shown = result.snapshots[1:]  # every output time, as the paper draws several times on one plot
     profiles = comparison.profiles([s.t for s in shown]) if comparison is not None else []
-
-    b = result.balance
-    print(f"{name}: {config.particles.n} particles, nu = {config.geometry.nu}, t = {final.t:g}")
+    final, b = result.final, result.balance
+    print(f"{config.name}: {config.particles.n} particles, nu = {config.geometry.nu}, t = {final.t:g}")
     print(f"  steps        {result.steps}")
     print(f"  wall time    {result.wall_time:.2f} s")
     print(f"  mass change  {b.mass_change:.3e}")
@@ -170,19 +251,15 @@ def cmd_run(args) -> int:
         error = simulation.compare(state, profile)[2]
         at = f" at t = {state.t:g}" if len(shown) > 1 else ""
         print(f"  L1(rho)      {error:.4e} against the {comparison.label}{at}")
-    print(f"  wrote        {h5_path}, {csv_path}", end="")
-    if not args.no_plot:
+    if draw:
         from sph1d.plotting import profile_figure
 
         several = len(shown) > 1
         states = [(s, f"SPH, N = {config.particles.n}" + (f", t = {s.t:g}" if several else "")) for s in shown]
         references = [(p, comparison.label) for p in profiles]
-        fig = profile_figure(states, references, title=f"{name}, t = {final.t:g}" if not several else name,
+        fig = profile_figure(states, references, title=f"{config.name}, t = {final.t:g}" if not several else config.name,
                              xlabel="x" if config.geometry.nu == 0 else "r")
-        fig.savefig(png_path)
-        print(f", {png_path}", end="")
-    print()
-    return 0
+        fig.savefig(files.partial[".png"])
 
 
 def cmd_exact(args) -> int:

@@ -344,6 +344,9 @@ def validate(config: Config) -> None:
         most = numba.config.NUMBA_NUM_THREADS
         need(config.engine.threads <= most, f"engine.threads = {config.engine.threads!r}: at most {most} here "
                                             "(numba's NUMBA_NUM_THREADS)")
+    name = config.output.name
+    need(name == "" or (name not in (".", "..") and not set(name) & set("/\\\0")),
+         f"output.name = {name!r} must be a plain file name (no directory, no '/')")
     need(config.engine.parallel_from >= 1, f"engine.parallel_from = {config.engine.parallel_from!r} must be >= 1")
     _validate_regions(config)
     # boundaries

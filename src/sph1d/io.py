@@ -1,4 +1,5 @@
-"""Files: HDF5 snapshots of a run, CSV tables of particles and profiles.
+"""Files: HDF5 snapshots of a run, CSV tables of particles and profiles, and the safe handling of a
+run's files.
 
 HDF5 layout (one file per run)::
 
@@ -8,13 +9,28 @@ HDF5 layout (one file per run)::
                            smoothing_length
     /snapshots/000001 ...
 
-Snapshots are flushed as they are written, so a run that stops early leaves
-a readable file; ``status`` says ``running``, ``complete`` or ``failed: ...``.
+The file is open only while a snapshot is written and closed in between, so
+another process can read it while the run goes on (:func:`read_run` waits
+out the moment of a write), and a run that stops early leaves every
+snapshot before it readable; ``status`` says ``running``, ``complete``,
+``interrupted: ...`` or ``failed: ...``.
+
+A run's files ``<name>.h5``, ``.csv`` and ``.png`` are written under
+partial names (``<name>.partial.h5``, ...) and moved into place together
+when the run ends (:class:`RunFiles`): an earlier run's files are never
+destroyed unless the caller allows it, and then only when the new run ends;
+two runs cannot write one name at once.
 """
 
 from __future__ import annotations
 
 import csv
+import errno
+import fcntl
+import os
+import resource
+import shutil
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,43 +38,180 @@ import h5py
 import numpy as np
 
 from sph1d._version import __version__
-from sph1d.config import Config, from_toml_text, to_toml
+from sph1d.config import Config, ConfigError, from_toml_text, to_toml
 from sph1d.state import STANDARD_NAMES, ParticleState
 
 PARTICLE_COLUMNS = ("r", "rho", "u", "p", "e", "m", "h")
 PROFILE_COLUMNS = ("r", "rho", "u", "p", "e")
 PROFILE_FIELDS = ("position", "density", "velocity", "pressure", "specific_internal_energy")
+RUN_SUFFIXES = (".h5", ".csv", ".png")
+WRITER_WAIT = 60.0  # seconds a run waits for a reader that holds its file
+SNAPSHOT_OVERHEAD = 256 * 1024  # bytes of HDF5 metadata allowed for beyond a snapshot's data
+
+
+class OutputError(OSError):
+    """A file of a run could not be written (a full disk, a vanished directory, ...)."""
+
+
+class RunFiles:
+    """The files OUTDIR/<name>.h5, .csv, .png of one run, written under partial names and moved into
+    place by :meth:`finish`.
+
+    Refuses (ConfigError, before anything is written) an output directory
+    that is a file or cannot be created or written, a name whose file is a
+    directory, and, unless ``overwrite``, any earlier file of that name
+    (a partial file left by a killed run included).  Holds an exclusive lock
+    (``OUTDIR/.<name>.lock``) from here to :meth:`finish`, so that a second
+    run of the same name stops at once with a message.
+    """
+
+    def __init__(self, outdir: str | Path, name: str, *, overwrite: bool = False):
+        self.outdir = Path(outdir)
+        _writable_directory(self.outdir)
+        self.final = {suffix: self.outdir / f"{name}{suffix}" for suffix in RUN_SUFFIXES}
+        self.partial = {suffix: self.outdir / f"{name}.partial{suffix}" for suffix in RUN_SUFFIXES}
+        for path in (*self.final.values(), *self.partial.values()):
+            if path.is_dir():
+                raise ConfigError(f"output file {path} is a directory; choose another -o or output.name")
+        self._lock_path = self.outdir / f".{name}.lock"
+        self._lock = _exclusive_lock(self._lock_path, f"another run is writing {self.final['.h5']}")
+        earlier = [p for p in (*self.final.values(), *self.partial.values()) if p.exists()]
+        if earlier and not overwrite:
+            self._unlock()
+            raise ConfigError(f"{', '.join(map(str, earlier))} exist (an earlier run); --overwrite replaces them "
+                              "when this run ends, or choose another -o or output.name")
+        for path in self.partial.values():
+            path.unlink(missing_ok=True)
+
+    @property
+    def h5(self) -> Path:
+        """Where the snapshots go while the run writes them."""
+        return self.partial[".h5"]
+
+    def finish(self) -> list[Path]:
+        """Move the partial files into place and release the lock; returns the files now in place.
+
+        If the run wrote its HDF5 file, its files replace the earlier run's
+        as a set (an earlier CSV or figure with no new one is removed);
+        if it wrote nothing, nothing changes.
+        """
+        placed = []
+        try:
+            if self.partial[".h5"].exists():
+                for suffix in RUN_SUFFIXES:
+                    if self.partial[suffix].exists():
+                        os.replace(self.partial[suffix], self.final[suffix])
+                        placed.append(self.final[suffix])
+                    else:
+                        self.final[suffix].unlink(missing_ok=True)
+        finally:
+            self._unlock()
+        return placed
+
+    def _unlock(self) -> None:
+        if self._lock is not None:
+            self._lock_path.unlink(missing_ok=True)  # while still holding it: see _exclusive_lock
+            os.close(self._lock)
+            self._lock = None
+
+
+def _writable_directory(path: Path) -> None:
+    """Create the output directory if need be; ConfigError if it is a file, cannot be made or written."""
+    if path.exists() and not path.is_dir():
+        raise ConfigError(f"output directory {path} is a file, not a directory")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise ConfigError(f"output directory {path} cannot be created: {err.strerror or err}") from None
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise ConfigError(f"output directory {path} is not writable")
+
+
+def _exclusive_lock(path: Path, busy: str) -> int:
+    """An exclusive, non-blocking flock on ``path`` (created if need be); ConfigError(busy) if held.
+
+    The holder removes the file before releasing it, so a process that
+    locked a file no longer at ``path`` retries on the new one.
+    """
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError as err:
+            holder = os.read(fd, 32).decode(errors="replace").strip()
+            os.close(fd)
+            if err.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
+                raise ConfigError(f"{busy} (process {holder})" if holder.isdigit() else busy) from None
+            raise
+        try:
+            same = os.fstat(fd).st_ino == os.stat(path).st_ino
+        except FileNotFoundError:
+            same = False
+        if same:
+            os.write(fd, f"{os.getpid()}\n".encode())
+            return fd
+        os.close(fd)
 
 
 class SnapshotWriter:
-    """Write snapshots of one run to an HDF5 file as they come (a context manager)."""
+    """Write snapshots of one run to an HDF5 file as they come (a context manager).
+
+    The file is opened for each snapshot and closed after it, so that
+    readers can open it between snapshots and a failure leaves the
+    snapshots before it intact.
+    """
 
     def __init__(self, path: str | Path, config: Config):
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._file = h5py.File(self.path, "w")
-        self._file.attrs["code_version"] = __version__
-        self._file.attrs["problem"] = config.problem.name
-        self._file.attrs["config"] = to_toml(config, comments=False)
-        self._file.attrs["status"] = "running"
-        self._group = self._file.create_group("snapshots")
-        self._count = 0
+        self.count = 0
+        self.last_t = -np.inf
+        self.closed = False
+        try:
+            with h5py.File(self.path, "w") as fh:
+                fh.attrs["code_version"] = __version__
+                fh.attrs["problem"] = config.problem.name
+                fh.attrs["config"] = to_toml(config, comments=False)
+                fh.attrs["status"] = "running"
+                fh.create_group("snapshots")
+        except OSError as err:
+            raise OutputError(f"could not create {self.path}: {err.strerror or err}") from None
 
     def write(self, state: ParticleState, step: int) -> None:
-        """Append one snapshot and flush it to disk."""
-        group = self._group.create_group(f"{self._count:06d}")
-        group.attrs["t"] = state.t
-        group.attrs["step"] = step
-        for name, values in state.as_dict().items():
-            group.create_dataset(name, data=values)
-        self._count += 1
-        self._file.flush()
+        """Append one snapshot; it is on disk when this returns (OutputError if it cannot be).
+
+        The room for it is checked first: HDF5 does not recover from a write
+        that fails for want of space (the file, and the process, may not survive it).
+        """
+        need = 2 * sum(np.asarray(v).nbytes for v in state.as_dict().values()) + SNAPSHOT_OVERHEAD
+        room = _room(self.path)
+        if room < need:
+            raise OutputError(f"could not write snapshot {self.count} (t = {state.t:.6g}) to "
+                              f"{self.path}: no room (about {need / 1e6:.2g} MB needed, {room / 1e6:.2g} MB left)")
+        try:
+            with _open_h5(self.path, "a", WRITER_WAIT) as fh:
+                group = fh["snapshots"].create_group(f"{self.count:06d}")
+                group.attrs["t"] = state.t
+                group.attrs["step"] = step
+                for name, values in state.as_dict().items():
+                    group.create_dataset(name, data=values)
+        except OSError as err:
+            raise OutputError(f"could not write snapshot {self.count} (t = {state.t:.6g}) to {self.path}: "
+                              f"{err.strerror or err}") from None
+        self.count += 1
+        self.last_t = state.t
 
     def close(self, status: str = "complete") -> None:
-        """Record the final status and close the file."""
-        if self._file.id.valid:
-            self._file.attrs["status"] = status
-            self._file.close()
+        """Record the final status (once)."""
+        if not self.closed:
+            self.closed = True
+            if _room(self.path) < SNAPSHOT_OVERHEAD:
+                raise OutputError(f"could not record the status of {self.path}: no room left")
+            try:
+                with _open_h5(self.path, "a", WRITER_WAIT) as fh:
+                    fh.attrs["status"] = status
+            except OSError as err:
+                raise OutputError(f"could not record the status of {self.path}: {err.strerror or err}") from None
 
     def __enter__(self):
         return self
@@ -78,9 +231,10 @@ class RunFile:
     status: str
 
 
-def read_run(path: str | Path) -> RunFile:
-    """Read every snapshot and the resolved configuration of a run file."""
-    with h5py.File(path, "r") as fh:
+def read_run(path: str | Path, wait: float = 5.0) -> RunFile:
+    """Read every snapshot and the resolved configuration of a run file (also of a run still writing it:
+    up to ``wait`` seconds are spent waiting for a snapshot being written)."""
+    with _open_h5(Path(path), "r", wait) as fh:
         config = from_toml_text(fh.attrs["config"], source=str(path))
         snapshots = []
         for key in sorted(fh["snapshots"]):
@@ -88,6 +242,32 @@ def read_run(path: str | Path) -> RunFile:
             arrays = {short: np.array(group[long]) for short, long in STANDARD_NAMES.items()}
             snapshots.append(ParticleState(t=float(group.attrs["t"]), **arrays))
         return RunFile(config, snapshots, str(fh.attrs["code_version"]), str(fh.attrs["status"]))
+
+
+def _room(path: Path) -> int:
+    """Bytes that ``path`` may still grow by: the free space of its file system, and the process's
+    file-size limit (RLIMIT_FSIZE) beyond its present size."""
+    room = shutil.disk_usage(path.parent).free
+    limit = resource.getrlimit(resource.RLIMIT_FSIZE)[0]
+    if limit != resource.RLIM_INFINITY:
+        room = min(room, limit - (path.stat().st_size if path.exists() else 0))
+    return room
+
+
+def _open_h5(path: Path, mode: str, wait: float) -> h5py.File:
+    """h5py.File(path, mode), retried for up to ``wait`` seconds while another process holds the file
+    (HDF5's file lock: a run writing a snapshot, a reader reading it)."""
+    deadline = time.monotonic() + wait
+    while True:
+        try:
+            return h5py.File(path, mode)
+        except BlockingIOError:
+            if time.monotonic() > deadline:
+                raise
+        except OSError as err:
+            if "lock" not in str(err) or time.monotonic() > deadline:
+                raise
+        time.sleep(0.05)
 
 
 def write_particles_csv(target, state: ParticleState) -> None:

@@ -8,7 +8,10 @@ them to the end time, landing exactly on every output time.  After every
 step it checks that the state is finite, densities positive, particles
 ordered and inside the walls; a run that goes bad raises
 :class:`SimulationError` saying which particle, where and when, after the
-snapshots before it have been handed out.
+snapshots before it have been handed out.  SIGINT (Ctrl-C) or SIGTERM during
+:meth:`Simulation.run` ends the step under way and raises
+:class:`RunInterrupted` with that step's state (a second Ctrl-C stops at
+once).
 
 Energy balance: E(t) = sum m (u^2/2 + e) changes only by the work W of
 moving boundaries (pistons), computed from the ghost forces; the reported
@@ -18,7 +21,10 @@ they exchange with the gas counts as imbalance.
 
 from __future__ import annotations
 
+import logging
 import math
+import signal
+import threading
 import time
 from dataclasses import dataclass, field
 from typing import Callable
@@ -34,6 +40,8 @@ from sph1d.model.setup import physical_setup
 from sph1d.problems import check
 from sph1d.state import ParticleState
 
+log = logging.getLogger(__name__)
+
 
 class SimulationError(RuntimeError):
     """A run that went bad: NaN, collapsing time step, crossed particles, ...
@@ -46,6 +54,44 @@ class SimulationError(RuntimeError):
         self.t = t
         self.step = step
         self.last_state = last_state
+
+
+class RunInterrupted(SimulationError):
+    """A run stopped by SIGINT or SIGTERM (``signal``, its name); ``last_state`` is the state after the
+    last completed step (with block steps: the last moment all particles were synchronised)."""
+
+    def __init__(self, message: str, *, signal: str, t: float, step: int, last_state: ParticleState):
+        super().__init__(message, t=t, step=step, last_state=last_state)
+        self.signal = signal
+
+
+class _StopOnSignal:
+    """While active (in the main thread): SIGINT and SIGTERM only set ``received``; a second SIGINT
+    raises KeyboardInterrupt at once."""
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self, active: bool):
+        self.active = active and threading.current_thread() is threading.main_thread()
+        self.received: str | None = None
+        self._saved = {}
+
+    def _handle(self, number, frame):
+        if self.received is not None and number == signal.SIGINT:
+            raise KeyboardInterrupt
+        self.received = signal.Signals(number).name
+        log.warning("%s: stopping after the step under way (with block steps: when all particles next "
+                    "meet, at the next output time or time.dt_max); Ctrl-C again stops at once", self.received)
+
+    def __enter__(self):
+        if self.active:
+            self._saved = {number: signal.signal(number, self._handle) for number in self.SIGNALS}
+        return self
+
+    def __exit__(self, *exc):
+        for number, handler in self._saved.items():
+            signal.signal(number, handler)
+        return False
 
 
 @dataclass
@@ -136,10 +182,17 @@ class Simulation:
         self,
         on_snapshot: Callable[[ParticleState, int], None] | None = None,
         on_step: Callable[[ParticleState, float, int], None] | None = None,
+        stop_on_signal: bool = True,
     ) -> RunResult:
         """Advance to the end time; ``on_snapshot(state, step)`` at t_start and every output time,
         ``on_step(state, dt, step)`` after every step (every substep of block steps, whose
-        particles are synchronised only at the output times)."""
+        particles are synchronised only at the output times).  With ``stop_on_signal`` (and in
+        the main thread) SIGINT and SIGTERM stop the run after the step under way
+        (:class:`RunInterrupted`)."""
+        with _StopOnSignal(stop_on_signal) as stop:
+            return self._run(on_snapshot, on_step, stop)
+
+    def _run(self, on_snapshot, on_step, stop: _StopOnSignal) -> RunResult:
         cfg = self.config.time
         times = sorted({t for t in cfg.outputs if t > cfg.t_start} | {cfg.t_end})
         dt_floor = cfg.dt_min * (cfg.t_end - cfg.t_start)
@@ -184,6 +237,9 @@ class Simulation:
                 if right.moving:
                     work += done.work_right
                 state = done.state
+                if stop.received:
+                    raise RunInterrupted(f"stopped by {stop.received} at t = {state.t:.6g}, step {steps}",
+                                         signal=stop.received, t=state.t, step=steps, last_state=state.copy())
             snapshots.append(state.copy())
             if on_snapshot:
                 on_snapshot(snapshots[-1], steps)

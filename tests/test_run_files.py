@@ -1,0 +1,222 @@
+"""A run's files are never lost: partial names moved into place, no overwriting without --overwrite,
+one writer per name, a clean stop on SIGINT/SIGTERM and on a full disk, readers during a run."""
+
+import csv
+import os
+import resource
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+import sph1d
+from sph1d.cli import main
+from sph1d.config import ConfigError
+from sph1d.io import RunFiles, SnapshotWriter, read_run
+
+RUN = [sys.executable, "-m", "sph1d", "run"]
+
+
+def _rows(path):
+    with open(path) as fh:
+        return list(csv.reader(fh))[1:]
+
+
+# -- RunFiles -----------------------------------------------------------------------
+
+
+def test_an_output_directory_that_is_a_file_or_under_a_file_is_refused(tmp_path):
+    (tmp_path / "plain").write_text("x")
+    with pytest.raises(ConfigError, match="is a file"):
+        RunFiles(tmp_path / "plain", "sod")
+    with pytest.raises(ConfigError, match="cannot be created"):
+        RunFiles(tmp_path / "plain" / "below", "sod")
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root may write anywhere")
+def test_an_unwritable_output_directory_is_refused(tmp_path):
+    locked = tmp_path / "locked"
+    locked.mkdir(mode=0o500)
+    with pytest.raises(ConfigError, match="not writable"):
+        RunFiles(locked, "sod")
+
+
+def test_an_output_file_that_is_a_directory_is_refused(tmp_path):
+    (tmp_path / "sod.h5").mkdir()
+    with pytest.raises(ConfigError, match="sod.h5 is a directory"):
+        RunFiles(tmp_path, "sod")
+
+
+def test_earlier_files_are_kept_unless_overwrite_and_then_replaced_as_a_set(tmp_path):
+    for suffix in (".h5", ".csv", ".png"):
+        (tmp_path / f"sod{suffix}").write_text("earlier")
+    with pytest.raises(ConfigError, match="--overwrite"):
+        RunFiles(tmp_path, "sod")
+    files = RunFiles(tmp_path, "sod", overwrite=True)
+    assert files.finish() == []  # a run that wrote nothing changes nothing
+    assert all((tmp_path / f"sod{s}").read_text() == "earlier" for s in (".h5", ".csv", ".png"))
+    files = RunFiles(tmp_path, "sod", overwrite=True)
+    files.partial[".h5"].write_text("new")
+    files.partial[".csv"].write_text("new")
+    assert (tmp_path / "sod.h5").read_text() == "earlier"  # until the run ends
+    assert files.finish() == [tmp_path / "sod.h5", tmp_path / "sod.csv"]
+    assert (tmp_path / "sod.h5").read_text() == "new" and (tmp_path / "sod.csv").read_text() == "new"
+    assert not (tmp_path / "sod.png").exists()  # the earlier figure is not left beside the new run
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["sod.csv", "sod.h5"]  # no partial files, no lock
+
+
+def test_a_partial_file_of_a_killed_run_needs_overwrite(tmp_path):
+    (tmp_path / "sod.partial.h5").write_text("killed")
+    with pytest.raises(ConfigError, match="sod.partial.h5"):
+        RunFiles(tmp_path, "sod")
+    RunFiles(tmp_path, "sod", overwrite=True).finish()
+    assert not (tmp_path / "sod.partial.h5").exists()
+
+
+def test_two_writers_of_one_name_cannot_coexist(tmp_path):
+    first = RunFiles(tmp_path, "sod")
+    with pytest.raises(ConfigError, match="another run is writing"):
+        RunFiles(tmp_path, "sod")
+    other = RunFiles(tmp_path, "blast")  # another name is free
+    other.finish()
+    first.finish()
+    RunFiles(tmp_path, "sod").finish()  # free again
+
+
+def test_a_second_cli_run_of_a_locked_name_stops_before_writing(tmp_path, capsys):
+    holder = RunFiles(tmp_path, "sod")
+    try:
+        assert main(["run", "sod", "-n", "100", "-o", str(tmp_path), "-q"]) == 2
+    finally:
+        holder.finish()
+    assert "another run is writing" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_rerun_refuses_to_overwrite_and_keeps_the_earlier_files(tmp_path, capsys):
+    argv = ["run", "sod", "-n", "100", "--no-plot", "-q", "-o", str(tmp_path)]
+    assert main(argv) == 0
+    before = {p.name: p.read_bytes() for p in tmp_path.iterdir()}
+    assert set(before) == {"sod.h5", "sod.csv"}
+    capsys.readouterr()
+    assert main(argv) == 2
+    assert "--overwrite" in capsys.readouterr().err
+    assert {p.name: p.read_bytes() for p in tmp_path.iterdir()} == before
+    assert main([*argv, "--overwrite", "--set", "sph.alpha=1.5"]) == 0
+    assert read_run(tmp_path / "sod.h5").config.sph.alpha == 1.5
+
+
+def test_a_run_that_goes_bad_replaces_the_earlier_set_and_says_failed(tmp_path, capsys):
+    base = ["run", "sod", "-n", "100", "-q", "-o", str(tmp_path)]
+    assert main(base) == 0
+    assert main([*base, "--overwrite", "--set", "time.dt_min=0.5"]) == 3  # the step collapses at once
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["sod.h5"]  # no CSV or figure of the earlier run
+    run = read_run(tmp_path / "sod.h5")
+    assert run.status.startswith("failed: time step collapsed") and len(run.snapshots) == 1
+
+
+# -- readers during a run -----------------------------------------------------------
+
+
+def test_a_reader_waits_for_a_snapshot_being_written(tmp_path):
+    config = sph1d.load_config("sod", n=20)
+    writer = SnapshotWriter(tmp_path / "a.h5", config)
+    state = sph1d.Simulation(config).state
+    writer.write(state, 0)
+    holder = h5py.File(tmp_path / "a.h5", "a")  # as a run does while it writes a snapshot
+    threading.Timer(0.3, holder.close).start()
+    run = read_run(tmp_path / "a.h5")
+    assert run.status == "running" and len(run.snapshots) == 1
+    np.testing.assert_array_equal(run.snapshots[0].rho, state.rho)
+
+
+# -- signals and a full disk (separate processes) -------------------------------------
+
+
+def _wait_for_snapshots(path, count, process, timeout=300.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        assert process.poll() is None, process.communicate()
+        if path.exists():
+            try:
+                if len(read_run(path, wait=0.5).snapshots) >= count:
+                    return
+            except OSError:
+                pass
+        time.sleep(0.2)
+    raise AssertionError(f"no {count} snapshots in {path} after {timeout} s")
+
+
+@pytest.mark.parametrize("number", [signal.SIGINT, signal.SIGTERM])
+def test_a_signal_stops_the_run_after_a_step_and_keeps_its_state(tmp_path, number):
+    outputs = "[" + ", ".join(f"{0.002 * k:g}" for k in range(1, 200)) + "]"
+    process = subprocess.Popen([*RUN, "sod", "-n", "400", "-q", "--no-plot", "-o", str(tmp_path), "--t-end", "5",
+                                "--set", f"time.outputs={outputs}", "--set", "problem.compare=none"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    _wait_for_snapshots(tmp_path / "sod.partial.h5", 3, process)
+    process.send_signal(number)
+    out, err = process.communicate(timeout=120)
+    assert process.returncode == 128 + number, err
+    assert f"stopped by {signal.Signals(number).name}" in err and "Traceback" not in err
+    run = read_run(tmp_path / "sod.h5")
+    assert run.status.startswith(f"interrupted: stopped by {signal.Signals(number).name} at t = ")
+    last = run.snapshots[-1]
+    assert 0.0 < last.t < 5.0 and np.all(np.diff([s.t for s in run.snapshots]) > 0)
+    rows = np.array(_rows(tmp_path / "sod.csv"), dtype=float)
+    np.testing.assert_array_equal(rows[:, 0], last.r)  # the CSV is the state of the last step
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["sod.csv", "sod.h5"]
+
+
+def test_a_full_disk_gives_a_message_and_keeps_the_earlier_snapshots(tmp_path):
+    def small_disk():  # files may not grow beyond 1 MB: room for one snapshot of 4000 particles (256 kB), not two
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (1_000_000, 1_000_000))
+
+    process = subprocess.run([*RUN, "sod", "-n", "4000", "-q", "-o", str(tmp_path), "--t-end", "0.002",
+                              "--set", "time.outputs=[0.001]", "--set", "problem.compare=none"],
+                             capture_output=True, text=True, preexec_fn=small_disk, timeout=600)
+    assert process.returncode == 4, process.stderr
+    assert "could not write snapshot 1 (t = 0.001)" in process.stderr and "Traceback" not in process.stderr
+    run = read_run(tmp_path / "sod.h5")
+    assert run.status.startswith("failed: could not write snapshot 1") and len(run.snapshots) == 1
+    assert run.snapshots[0].n == 4000
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["sod.h5"]
+
+
+def test_a_closed_pipe_ends_the_output_quietly():
+    shell = subprocess.run(f"{sys.executable} -m sph1d show-config sod | head -2", shell=True,
+                           capture_output=True, text=True, timeout=120)
+    assert len(shell.stdout.splitlines()) == 2
+    assert shell.stderr == ""
+
+
+def test_an_output_name_with_a_directory_is_bad_input(tmp_path, capsys):
+    assert main(["run", "sod", "-n", "100", "-q", "-o", str(tmp_path), "--set", "output.name=a/b"]) == 2
+    assert "output.name = 'a/b' must be a plain file name" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("stepping", ["global", "block"])
+def test_the_api_stops_on_a_signal_with_the_last_synchronised_state(stepping):
+    config = sph1d.load_config("sod", n=200, overrides=[f"time.stepping={stepping}", "time.t_end=0.1",
+                                                        "time.dt_max=0.01", "problem.compare=none"])
+    simulation = sph1d.Simulation(config)
+
+    sent = []
+
+    def on_step(state, dt, step):  # (block steps report batches of substeps: step jumps)
+        if step >= 5 and not sent:
+            sent.append(step)
+            os.kill(os.getpid(), signal.SIGINT)
+
+    with pytest.raises(sph1d.RunInterrupted, match="stopped by SIGINT at t = ") as stopped:
+        simulation.run(on_step=on_step)
+    last = stopped.value.last_state
+    assert 0.0 < last.t < 0.1 and stopped.value.signal == "SIGINT"
+    if stepping == "block":  # all chunks meet at every multiple of dt_max
+        assert last.t == pytest.approx(round(last.t / 0.01) * 0.01, abs=1e-12)
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # the handler is given back
