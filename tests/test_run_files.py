@@ -220,3 +220,14 @@ def test_the_api_stops_on_a_signal_with_the_last_synchronised_state(stepping):
     if stepping == "block":  # all chunks meet at every multiple of dt_max
         assert last.t == pytest.approx(round(last.t / 0.01) * 0.01, abs=1e-12)
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # the handler is given back
+
+
+def test_a_study_stopped_by_a_signal_ends_with_a_message(monkeypatch, capsys):
+    from sph1d.engine.simulation import RunInterrupted
+
+    def stopped(*args, **kwargs):
+        raise RunInterrupted("stopped by SIGTERM at t = 0.1, step 7", signal="SIGTERM", t=0.1, step=7, last_state=None)
+
+    monkeypatch.setattr("sph1d.verify.paper.build_report", stopped)
+    assert main(["paper", "-o", "unused", "--scale", "0.1"]) == 128 + signal.SIGTERM
+    assert "stopped by SIGTERM at t = 0.1" in capsys.readouterr().err

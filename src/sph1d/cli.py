@@ -126,6 +126,16 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as err:  # a file that could not be written or read (io.OutputError among them)
         print(f"sph1d: error: {err}", file=sys.stderr)
         return EXIT_OUTPUT_FAILED
+    except RuntimeError as err:  # a run of a study (converge, paper) that went bad or was stopped
+        from sph1d.engine.simulation import RunInterrupted, SimulationError
+
+        if isinstance(err, RunInterrupted):
+            print(f"sph1d: {err}", file=sys.stderr)
+            return 128 + int(getattr(signal, err.signal, signal.SIGINT))
+        if isinstance(err, SimulationError):
+            print(f"sph1d: a run went bad: {err}", file=sys.stderr)
+            return EXIT_RUN_FAILED
+        raise
     except KeyboardInterrupt as stop:
         number = stop.args[0] if stop.args else signal.SIGINT
         print(f"sph1d: stopped by {signal.Signals(number).name}", file=sys.stderr)
