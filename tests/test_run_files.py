@@ -155,7 +155,7 @@ def _wait_for_snapshots(path, count, process, timeout=300.0):
 @pytest.mark.parametrize("number", [signal.SIGINT, signal.SIGTERM])
 def test_a_signal_stops_the_run_after_a_step_and_keeps_its_state(tmp_path, number):
     outputs = "[" + ", ".join(f"{0.002 * k:g}" for k in range(1, 200)) + "]"
-    process = subprocess.Popen([*RUN, "sod", "-n", "400", "-q", "--no-plot", "-o", str(tmp_path), "--t-end", "5",
+    process = subprocess.Popen([*RUN, "sod", "-n", "400", "-q", "--no-plot", "-o", str(tmp_path), "--t-end", "20",
                                 "--set", f"time.outputs={outputs}", "--set", "problem.compare=none"],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     _wait_for_snapshots(tmp_path / "sod.partial.h5", 3, process)
@@ -166,7 +166,7 @@ def test_a_signal_stops_the_run_after_a_step_and_keeps_its_state(tmp_path, numbe
     run = read_run(tmp_path / "sod.h5")
     assert run.status.startswith(f"interrupted: stopped by {signal.Signals(number).name} at t = ")
     last = run.snapshots[-1]
-    assert 0.0 < last.t < 5.0 and np.all(np.diff([s.t for s in run.snapshots]) > 0)
+    assert 0.0 < last.t < 20.0 and np.all(np.diff([s.t for s in run.snapshots]) > 0)
     rows = np.array(_rows(tmp_path / "sod.csv"), dtype=float)
     np.testing.assert_array_equal(rows[:, 0], last.r)  # the CSV is the state of the last step
     assert sorted(p.name for p in tmp_path.iterdir()) == ["sod.csv", "sod.h5"]
