@@ -57,6 +57,8 @@ CHOICES = {
     ("time", "stepping"): names.STEPPINGS,
     ("sph", "formulation"): names.FORMULATIONS,
     ("sph", "kernel"): names.KERNELS,
+    ("sph", "viscosity"): names.VISCOSITIES,
+    ("sph", "energy"): names.ENERGIES,
     ("sph", "density"): names.DENSITIES,
     ("sph", "smoothing"): names.SMOOTHINGS,
     ("engine", "path"): names.ENGINE_PATHS,

@@ -127,10 +127,13 @@ class SPHSection:
     density: str = choice(names.DENSITIES, "summation", "density")
     h_factor: float = option(2.0, "h = h_factor * (local particle spacing)")
     smoothing: str = choice(names.SMOOTHINGS, "spacing", "local spacing")
+    viscosity: str = choice(names.VISCOSITIES, "paper", "artificial viscosity")
+    energy: str = choice(names.ENERGIES, "standard", "internal energy update")
     alpha: float = option(1.0, "linear viscosity coefficient")
     beta: float = option(2.0, "quadratic viscosity coefficient")
     eta: float = option(0.1, "viscosity softening eta (in units of h)")
     axis_factor: float = option(3.0, "paper formulation: averaged kernel where r < axis_factor * h (the paper: 2)")
+    conductivity: float = option(0.0, "artificial conductivity coefficient (0 = off; Price 2008)")
     xsph: float = option(0.0, "XSPH particle-motion factor epsilon (0 = off; the paper uses it for blast waves)")
 
 
@@ -333,7 +336,7 @@ def validate(config: Config) -> None:
     need(t.block_size >= 1, f"time.block_size = {t.block_size!r} must be >= 1")
     need(0.0 < t.dt_min < 1.0, f"time.dt_min = {t.dt_min!r} must be in (0, 1)")
     need(s.h_factor > 0.0, f"sph.h_factor = {s.h_factor!r} must be > 0")
-    for name in ("alpha", "beta", "eta", "xsph"):
+    for name in ("alpha", "beta", "eta", "conductivity", "xsph"):
         value = getattr(s, name)
         need(value >= 0.0 and math.isfinite(value), f"sph.{name} = {value!r} must be >= 0")
     need(s.axis_factor > 0.0, f"sph.axis_factor = {s.axis_factor!r} must be > 0")

@@ -106,6 +106,16 @@ FORMULATIONS = Names("sph.formulation", {
     "omang": "averaged kernels everywhere, energy-conserving",
 })
 
+VISCOSITIES = Names("sph.viscosity", {
+    "paper": "mu from the jump of w = r^nu u: also acts on a uniform flow converging to the axis",
+    "radial": "mu from the jump of u: acts on radial velocity jumps only",
+})
+
+ENERGIES = Names("sph.energy", {
+    "standard": "de/dt of the pair terms at each rate evaluation",
+    "compatible": "the pairs' work with time-centred velocities: total energy to round-off (Owen 2014)",
+})
+
 KERNELS = Names("sph.kernel", {
     "cubic": "M4 B-spline",
     "quintic": "M6 B-spline",

@@ -31,11 +31,11 @@ from sph1d.config import SPHSection
 from sph1d.model.boundaries import Boundary
 from sph1d.model.eos import EquationOfState
 from sph1d.model.geometry import shell_width
-from sph1d.sph import fused
+from sph1d.sph import compatible, fused
 from sph1d.sph.gather import gather_density, gather_rates
 from sph1d.sph.ghosts import pack
 from sph1d.sph.layout import (
-    AT_SIGNAL, DT_SIGNAL, LIMITS, MIRROR, PERIODIC, QE, QPL, QPR, QRHO, QU, QV, QX, SPH_PARAMETERS, STATE_ROWS,
+    AT_SIGNAL, DT_SIGNAL, LIMITS, MIRROR, PERIODIC, QE, QEK, QEO, QPL, QPR, QRHO, QU, QV, QX, SPH_PARAMETERS, STATE_ROWS,
     STEP_REPORT, XR, Ends, Scheme,
 )
 from sph1d.sph.physics import through_centre
@@ -51,6 +51,9 @@ class Rates:
     density comes from summation and ``drho`` is zero;
     ``power_left``/``power_right`` the rate of work of the ghosts of each end
     on the gas, sum_i m_i (u_i du_i + de_i) restricted to ghost neighbours.
+    The compatible energy update (:mod:`sph1d.sph.compatible`): the next
+    opening kick of step tau has de = de_open + (tau/4) de_kick (Euler:
+    tau/2) and the ghosts' power power + (tau/4) kick (both ends).
     """
 
     drho: np.ndarray
@@ -61,6 +64,10 @@ class Rates:
     compression: np.ndarray
     power_left: float
     power_right: float
+    de_open: np.ndarray | None = None
+    de_kick: np.ndarray | None = None
+    kick_left: float = 0.0
+    kick_right: float = 0.0
 
 
 @dataclass
@@ -112,6 +119,7 @@ class SPHScheme:
         self.h_factor = sph.h_factor
         self.record = Scheme(
             nu=int(nu), kernel=names.KERNELS.code(sph.kernel), formulation=names.FORMULATIONS.code(sph.formulation),
+            viscosity=names.VISCOSITIES.code(sph.viscosity), energy=names.ENERGIES.code(sph.energy),
             integrator=names.INTEGRATORS.code(integrator), eos=names.EOS.code(eos.name),
             uses_energy=bool(eos.uses_energy), courant=float(courant), force_factor=float(force_factor),
             left=int(left.ghosts), right=int(right.ghosts), centre=left.name == "centre", vector=True,
@@ -196,10 +204,21 @@ class SPHScheme:
         """Refresh the derived quantities of ``state`` and return its time derivatives (the gather loops)."""
         self.refresh(state)
         X, first = self._pack(state)
-        Q = gather_rates(X, first, state.n, self.record)
+        Q, C = gather_rates(X, first, state.n, self.record)
         compression = Q[QRHO]
         drho = np.zeros_like(compression) if self.summation else compression
-        return Rates(drho, Q[QU], Q[QE], Q[QX], Q[QV], compression, float(Q[QPL].sum()), float(Q[QPR].sum()))
+        rates = Rates(drho, Q[QU], Q[QE], Q[QX], Q[QV], compression, float(Q[QPL].sum()), float(Q[QPR].sum()))
+        if self.record.energy == names.ENERGIES.code("compatible"):
+            nx = X.shape[1]
+            D = np.zeros((2, nx))
+            D[1, first:first + state.n] = Q[QU]
+            compatible.ghost_shifts(D, X, self.record, first, state.n, nx)
+            compatible.gathers(C, D, Q, first, nx, 0, state.n)
+            compatible.finish(Q, D, Q[QE], Q[QE], first, 0, state.n, 0.0, False, self.eos.uses_energy)
+            _, _, rates.power_left, rates.power_right, rates.kick_left, rates.kick_right = (
+                compatible.powers(Q, C, D, state.m, first, state.n, nx, 0, state.n, 0.0, False))
+            rates.de_open, rates.de_kick = Q[QEO], Q[QEK]
+        return rates
 
     def time_step(self, state: ParticleState, rates: Rates, courant: float | None = None,
                   force_factor: float | None = None) -> StepLimit:

@@ -43,6 +43,7 @@ from sph1d.sph import fused, substeps
 from sph1d.sph.layout import (
     ACTIVE, COLLAPSE, COLLAPSED_AT, FINEST, FINEST_LEVEL, GHOSTS_LEFT, GHOSTS_RIGHT, GROW, LAST_RING, LAST_TICK,
     NEED_LEFT, NEED_RIGHT, NEXT_TICK, PERIODIC, POWER_LEFT, POWER_RIGHT, QE, QPL, QPR, QRHO, QU, QV, QX,
+    CLOSE_LEFT, CLOSE_RIGHT, KICK_LEFT, KICK_RIGHT, OFFSETS_NEEDED, QEK, QEO,
     RATE_ROWS, RING, SM, SR, STATE_ROWS, SUBSTEPS, SUSPECT, TOTAL_LEFT, TOTAL_RIGHT, UPDATES, WALL_TOO_CLOSE,
     WORK_LEFT, WORK_RIGHT, BATCH_TOTALS,
 )
@@ -219,17 +220,18 @@ class FusedStepper(GlobalStepper):
         self._rows = [tuple(S) for S in self._S]  # fixed row views: a state's arrays are these
         self._Q = [np.zeros((len(RATE_ROWS), n)), np.zeros((len(RATE_ROWS), n))]
         self._zeros = np.zeros(n)  # drho: zero under summation density
-        self._work = fused.fused_work(n, 64)
+        self._compatible = scheme.record.energy == names.ENERGIES.code("compatible")
+        self._work = fused.fused_work(n, 64, 8 if self._compatible else -1)
         self._limit = None
 
     @staticmethod
     def unsupported(scheme: SPHScheme, integrator_name: str) -> str:
         return _fused_unsupported(scheme, integrator_name, "fused")
 
-    def _views(self, k: int, t: float, power=(0.0, 0.0)):
+    def _views(self, k: int, t: float, power=(0.0, 0.0), kick=(0.0, 0.0)):
         Q = self._Q[k]
         state = ParticleState(t, *self._rows[k])
-        rates = Rates(self._zeros, Q[QU], Q[QE], Q[QX], Q[QV], Q[QRHO], power[0], power[1])
+        rates = Rates(self._zeros, Q[QU], Q[QE], Q[QX], Q[QV], Q[QRHO], power[0], power[1], Q[QEO], Q[QEK], *kick)
         return state, rates
 
     def _owned(self, state, rates) -> int:
@@ -243,6 +245,8 @@ class FusedStepper(GlobalStepper):
         self._S[1][SM] = state.m  # constant: the steps do not copy it
         for row, name in enumerate(RATE_ROWS[:QPL]):
             Q[row] = getattr(rates, name)
+        if self._compatible:
+            Q[QEO], Q[QEK] = rates.de_open, rates.de_kick
         self._limit = None
         return 0
 
@@ -269,17 +273,24 @@ class FusedStepper(GlobalStepper):
             if status != GROW:
                 break
             report = self._work.report
-            self._work = fused.fused_work(state.n, int(max(report[GHOSTS_LEFT], report[GHOSTS_RIGHT]) * 1.5) + 16)
+            ghosts = int(max(report[GHOSTS_LEFT], report[GHOSTS_RIGHT]) * 1.5) + 16
+            offsets = int(report[OFFSETS_NEEDED] * 1.5) + 4 if self._compatible else -1
+            self._work = fused.fused_work(state.n, ghosts, offsets)
         if status == WALL_TOO_CLOSE:
             raise _wall_too_close(scheme, t)
         report = self._work.report
-        new_state, new_rates = self._views(new, t, (float(report[POWER_LEFT]), float(report[POWER_RIGHT])))
+        new_state, new_rates = self._views(new, t, (float(report[POWER_LEFT]), float(report[POWER_RIGHT])),
+                                           (float(report[KICK_LEFT]), float(report[KICK_RIGHT])))
         self._limit = (new_state.r, limit_from(report))
+        # the opening kick's power at this step (sph.compatible: it grows with the step), the closing kick's
+        close = (float(report[CLOSE_LEFT]), float(report[CLOSE_RIGHT]))
+        half = 0.5 * dt
         if self._leapfrog:
-            half = 0.5 * dt
-            work = (half * (rates.power_left + new_rates.power_left), half * (rates.power_right + new_rates.power_right))
+            quarter = 0.25 * dt
+            work = (half * ((rates.power_left + quarter * rates.kick_left) + close[0]),
+                    half * ((rates.power_right + quarter * rates.kick_right) + close[1]))
         else:
-            work = (dt * rates.power_left, dt * rates.power_right)
+            work = (dt * (rates.power_left + half * rates.kick_left), dt * (rates.power_right + half * rates.kick_right))
         return new_state, new_rates, work, status == SUSPECT
 
 
@@ -467,6 +478,14 @@ def make_stepper(scheme: SPHScheme, integrator, n: int, *, path: str = "auto", s
     names.ENGINE_PATHS.code(path)
     names.STEPPINGS.code(stepping)
     threads = thread_count(threads, n, parallel_from)
+    if scheme.record.energy == names.ENERGIES.code("compatible"):  # only the fused step has it (sph.compatible)
+        why = ("time.stepping = 'block'" if stepping == "block" else "engine.path = 'plain'" if path == "plain"
+               else FusedStepper.unsupported(scheme, integrator.name))
+        if why:
+            raise ConfigError(f"sph.energy = 'compatible' does not support {why}; it needs the fused global steps "
+                              f"(time.stepping = 'global', engine.path = 'auto' or 'fused', leapfrog or euler, "
+                              f"summation density, spacing smoothing, no periodic ends)")
+        return FusedStepper(scheme, n, threads=threads)
     if stepping == "block":
         why = BlockStepper.unsupported(scheme, integrator.name)
         if why:

@@ -222,9 +222,16 @@ def _ring_far(kind, r, rp, h):
 
 @njit(cache=True, error_model="numpy")
 def averaged_kernel(nu, kind, r, rp, h):
-    """Averaged kernel K(r, r'; h) with full angle, and (dK/dr, dK/dr'), for nu = 2 (shell) or 1 (ring)."""
+    """Averaged kernel K(r, r'; h) with full angle, and (dK/dr, dK/dr'), for nu = 2 (shell) or 1 (ring).
+
+    The ring's quadrature is evaluated with the smaller radius first, so that K(r, r') and
+    K(r', r) are the same numbers and energy is conserved to round-off, not to the quadrature's error.
+    """
     if nu == 2:
         return shell_kernel(kind, r, rp, h)
     if nu == 1:
-        return ring_kernel(kind, r, rp, h)
+        if r <= rp:
+            return ring_kernel(kind, r, rp, h)
+        k, k_rp, k_r = ring_kernel(kind, rp, r, h)
+        return k, k_r, k_rp
     return np.nan, np.nan, np.nan

@@ -8,6 +8,7 @@ call, tile by tile:
 2. h from the particle spacing, the ghosts, the reach of every particle;
 3. summation density, the EOS, the ghosts' fields;
 4. the rates (:mod:`sph1d.sph.tiles`), the work of the ghosts on the gas;
+   with the compatible energy update, its two gathers (:mod:`sph1d.sph.compatible`);
 5. the closing kick and the EOS (leapfrog), the time-step limits, and
    cheap checks (finite, positive, ordered) whose failure the Python driver
    turns into the usual error message.
@@ -35,16 +36,17 @@ import numpy as np
 from numba import njit, prange
 
 from sph1d.names import INTEGRATORS
+from sph1d.sph import compatible
 from sph1d.sph.eos import eos_rows
 from sph1d.sph.ghosts import fill_fields, fill_geometry, fill_ghosts, wall_needed, wall_reach
 from sph1d.sph.layout import (
-    AT_SIGNAL, DT_SIGNAL, GHOSTS_LEFT, GHOSTS_RIGHT, GROW, HE, HU, MIRROR, NOT_ORDERED, NX, OK, POWER_LEFT,
-    POWER_RIGHT, QE, QU, QV, QX, QRHO, SE, SH, SP, SR, SRHO, STEP_REPORT, SU, SUSPECT, TACC, TCOMP, TSIG,
-    WALL_TOO_CLOSE, Ends, Scheme,
+    AT_SIGNAL, CLOSE_LEFT, CLOSE_RIGHT, DT_SIGNAL, GHOSTS_LEFT, GHOSTS_RIGHT, GROW, HE, HU, KICK_LEFT, KICK_RIGHT,
+    MIRROR, NOT_ORDERED, NX, OFFSETS_NEEDED, OK, POWER_LEFT, POWER_RIGHT, QE, QEK, QEO, QU, QV, QX, QRHO, SE, SH, SP,
+    SM, SR, SRHO, STEP_REPORT, SU, SUSPECT, TACC, TCOMP, TSIG, WALL_TOO_CLOSE, Ends, Scheme,
 )
 from sph1d.sph.neighbours import offsets_needed, own_reach, spans
 from sph1d.sph.physics import checks, limits, spacing_h, through_centre
-from sph1d.sph.tiles import SPAN_OFFSETS, TILE, tile_density, tile_rates
+from sph1d.sph.tiles import COMPATIBLE, SPAN_OFFSETS, TILE, tile_density, tile_rates
 from sph1d.sph.variants import compiled
 
 EULER = INTEGRATORS.code("euler")
@@ -52,7 +54,8 @@ LEAPFROG = INTEGRATORS.code("leapfrog")
 STEPPED = (EULER, LEAPFROG)  # the integrators the fused step does
 
 # rows of the per-tile reals and integers
-REACH_LEFT, REACH_RIGHT, MIN_SIG, MIN_ACC, MIN_COMP, TILE_POWER_LEFT, TILE_POWER_RIGHT = range(7)
+(REACH_LEFT, REACH_RIGHT, MIN_SIG, MIN_ACC, MIN_COMP, TILE_POWER_LEFT, TILE_POWER_RIGHT,
+ TILE_CLOSE_LEFT, TILE_CLOSE_RIGHT, TILE_KICK_LEFT, TILE_KICK_RIGHT) = range(11)
 NEED_LEFT, NEED_RIGHT, AT_SIG, AT_ACC, AT_COMP, OFFSETS, X_REACH, FLAGS = range(8)
 
 
@@ -64,19 +67,24 @@ class FusedWork(NamedTuple):
     X: np.ndarray  # (NX, n + room for ghosts): packed and ghost-extended
     reach: np.ndarray  # (width of X,) int: index distance to the farthest particle within 2h
     spans: np.ndarray  # (tiles, 2, 2 SPAN_OFFSETS + 1) int: each offset's span, kept from density to rates
-    tiles: np.ndarray  # (7, tiles of X): per tile the wall reaches, the minima of the limits, the powers
+    tiles: np.ndarray  # (11, tiles of X): per tile the wall reaches, the minima of the limits, the powers
     tile_ints: np.ndarray  # (8, tiles of X) int: ghosts needed, the particles of the minima, offsets, flags
     report: np.ndarray  # (STEP_REPORT,): what the step reports (slots of sph.layout)
+    C: np.ndarray  # (2 K + 1, n): the compatible update's c_ij at offsets -K..K ((1, 0) without it)
+    D: np.ndarray  # (2, width of X): the compatible update's velocity shift and acceleration
 
 
-def fused_work(n: int, ghosts: int) -> FusedWork:
-    """Scratch arrays for n particles with room for ``ghosts`` ghosts at each end."""
+def fused_work(n: int, ghosts: int, offsets: int = -1) -> FusedWork:
+    """Scratch arrays for n particles with room for ``ghosts`` ghosts at each end and, with the compatible
+    energy update, for the c_ij of ``offsets`` neighbours on each side (-1: without it)."""
     width = n + 2 * ghosts
     tiles = width // TILE + 2
+    keep = offsets >= 0
     return FusedWork(
         H=np.zeros((2, n)), T=np.zeros((3, n)), X=np.zeros((NX, width)), reach=np.zeros(width, dtype=np.int64),
         spans=np.zeros((n // TILE + 1, 2, 2 * SPAN_OFFSETS + 1), dtype=np.int64),
-        tiles=np.zeros((7, tiles)), tile_ints=np.zeros((8, tiles), dtype=np.int64), report=np.zeros(STEP_REPORT),
+        tiles=np.zeros((11, tiles)), tile_ints=np.zeros((8, tiles), dtype=np.int64), report=np.zeros(STEP_REPORT),
+        C=np.zeros((2 * offsets + 1, n) if keep else (1, 0)), D=np.zeros((2, width if keep else 0)),
     )
 
 
@@ -93,7 +101,23 @@ def kick_drift(P, dt, S0, Q0, S1, H, lo, hi):
     evaluation sets it; m is constant and both buffers hold it.)
     """
     half = 0.5 * dt
-    if P.integrator == LEAPFROG:
+    if P.energy == COMPATIBLE:  # de of the opening kick at its centred velocities (sph.compatible)
+        shift = 0.25 * dt if P.integrator == LEAPFROG else half
+        for i in range(lo, hi):
+            de = Q0[QEO, i] + shift * Q0[QEK, i]
+            u = S0[SU, i] + (half if P.integrator == LEAPFROG else dt) * Q0[QU, i]
+            if P.integrator == LEAPFROG:
+                e_half = S0[SE, i] + half * de
+                H[HU, i] = u
+                H[HE, i] = e_half
+                S1[SR, i] = S0[SR, i] + dt * (u + Q0[QX, i])
+                S1[SU, i] = u + half * Q0[QU, i]
+                S1[SE, i] = e_half + half * de
+            else:
+                S1[SU, i] = u
+                S1[SE, i] = S0[SE, i] + dt * de
+                S1[SR, i] = S0[SR, i] + dt * (u + Q0[QX, i])
+    elif P.integrator == LEAPFROG:
         for i in range(lo, hi):
             u_half = S0[SU, i] + half * Q0[QU, i]
             e_half = S0[SE, i] + half * Q0[QE, i]
@@ -177,13 +201,25 @@ def first_minimum(x, lo, hi):
 
 
 @njit(cache=True, error_model="numpy")
-def _finish(P, eos_params, dt, S1, Q1, H, T, lo, hi, tiles, tile_ints, t):
-    """Closing kick and EOS (leapfrog), the time-step limits and the checks of particles lo..hi-1 (tile t)."""
+def _finish(P, eos_params, dt, S1, Q1, H, T, lo, hi, tiles, tile_ints, t, C, D, n_left, nx):
+    """Closing kick and EOS (leapfrog), the time-step limits and the checks of particles lo..hi-1 (tile t).
+
+    The compatible energy update: its closing kick and next opening rates (sph.compatible) and the
+    ghosts' powers of the tile (``C``, ``D``: the c_ij and the shifts, columns n_left + i of X's nx).
+    """
     half = 0.5 * dt
-    if P.integrator == LEAPFROG:
+    leapfrog = P.integrator == LEAPFROG
+    if P.energy == COMPATIBLE:
+        compatible.finish(Q1, D, H[HE], S1[SE], n_left, lo, hi, dt, leapfrog, P.uses_energy)
+        (tiles[TILE_CLOSE_LEFT, t], tiles[TILE_CLOSE_RIGHT, t], tiles[TILE_POWER_LEFT, t], tiles[TILE_POWER_RIGHT, t],
+         tiles[TILE_KICK_LEFT, t], tiles[TILE_KICK_RIGHT, t]) = compatible.powers(
+            Q1, C, D, S1[SM], n_left, S1.shape[1], nx, lo, hi, dt, leapfrog)
+    if leapfrog:
         for i in range(lo, hi):
             S1[SU, i] = H[HU, i] + half * Q1[QU, i]
-            S1[SE, i] = H[HE, i] + half * Q1[QE, i]
+        if P.energy != COMPATIBLE:
+            for i in range(lo, hi):
+                S1[SE, i] = H[HE, i] + half * Q1[QE, i]
         eos_rows(P, eos_params, S1, lo, hi)
     time_step_limits(P, S1, Q1, T, lo, hi)
     for row in range(3):
@@ -213,6 +249,7 @@ def _fused_step(S0, Q0, S1, Q1, work, scheme, ends_now, eos_params, dt):
     W = FusedWork(*work)  # named fields in locals: prange bodies must not write through W (sph.layout)
     H, T, X, reach, spans_kept = W.H, W.T, W.X, W.reach, W.spans
     tiles, tile_ints, report = W.tiles, W.tile_ints, W.report
+    C, D = W.C, W.D
     n = S0.shape[1]
     nt = (n + TILE - 1) // TILE
     # 1. kick and drift
@@ -267,6 +304,14 @@ def _fused_step(S0, Q0, S1, Q1, work, scheme, ends_now, eos_params, dt):
         g = max(g, tile_ints[X_REACH, t])
     for t in prange(nt):
         tile_ints[OFFSETS, t] = offsets_needed(reach, n_left + t * TILE, n_left + min(n, (t + 1) * TILE), g, 0, nx)
+    compatible_update = P.energy == COMPATIBLE
+    if compatible_update:  # C must keep every pair's c_ij
+        k_most = 0
+        for t in range(nt):
+            k_most = max(k_most, tile_ints[OFFSETS, t])
+        report[OFFSETS_NEEDED] = k_most
+        if 2 * k_most + 1 > C.shape[0] or nx > D.shape[1]:
+            return GROW
     # 3. summation density, EOS, the ghosts' fields
     for t in prange(nt):
         lo = t * TILE
@@ -285,12 +330,18 @@ def _fused_step(S0, Q0, S1, Q1, work, scheme, ends_now, eos_params, dt):
             tile_spans = spans_kept[t]
         else:
             tile_spans = _tile_spans(spans_kept, t, X, reach, n_left + lo, n_left + hi, k_max, nx)
-        pl, pr = tile_rates(X, Q1, tile_spans, nx, n_left, n_left + n, lo, hi, k_max, P)
+        pl, pr = tile_rates(X, Q1, C, tile_spans, nx, n_left, n_left + n, lo, hi, k_max, P)
         tiles[TILE_POWER_LEFT, t] = pl
         tiles[TILE_POWER_RIGHT, t] = pr
+    if compatible_update:  # the two gathers over every pair's c_ij
+        for t in prange(nt):
+            compatible.shifts(D, Q1, H[HU], S1[SU], n_left, t * TILE, min(n, (t + 1) * TILE), dt, P.integrator == LEAPFROG)
+        compatible.ghost_shifts(D, X, P, n_left, n, nx)
+        for t in prange(nt):
+            compatible.gathers(C, D, Q1, n_left, nx, t * TILE, min(n, (t + 1) * TILE))
     # 5. closing kick, EOS, time step, checks
     for t in prange(nt):
-        _finish(P, eos_params, dt, S1, Q1, H, T, t * TILE, min(n, (t + 1) * TILE), tiles, tile_ints, t)
+        _finish(P, eos_params, dt, S1, Q1, H, T, t * TILE, min(n, (t + 1) * TILE), tiles, tile_ints, t, C, D, n_left, nx)
     for row in range(3):
         best = np.inf
         at = 0
@@ -310,6 +361,17 @@ def _fused_step(S0, Q0, S1, Q1, work, scheme, ends_now, eos_params, dt):
         power_right += tiles[TILE_POWER_RIGHT, t]
     report[POWER_LEFT] = power_left
     report[POWER_RIGHT] = power_right
+    report[CLOSE_LEFT] = power_left
+    report[CLOSE_RIGHT] = power_right
+    report[KICK_LEFT] = 0.0
+    report[KICK_RIGHT] = 0.0
+    if compatible_update:
+        for row, slot in ((TILE_CLOSE_LEFT, CLOSE_LEFT), (TILE_CLOSE_RIGHT, CLOSE_RIGHT), (TILE_KICK_LEFT, KICK_LEFT),
+                          (TILE_KICK_RIGHT, KICK_RIGHT)):
+            total = 0.0
+            for t in range(nt):
+                total += tiles[row, t]
+            report[slot] = total
     return SUSPECT if bad else OK
 
 

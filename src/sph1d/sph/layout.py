@@ -37,6 +37,8 @@ Scheme = NamedTuple("Scheme", [
     ("nu", int),  # symmetry index 0, 1, 2
     ("kernel", int),  # names.KERNELS code
     ("formulation", int),  # names.FORMULATIONS code
+    ("viscosity", int),  # names.VISCOSITIES code
+    ("energy", int),  # names.ENERGIES code
     ("integrator", int),  # names.INTEGRATORS code (the fused step: euler or leapfrog)
     ("eos", int),  # names.EOS code
     ("uses_energy", bool),  # False if P does not depend on E (E is then set to c^2)
@@ -69,12 +71,16 @@ PERIODIC = 2
 # rows of a state array S: the fields of ParticleState, in its order
 SR, SU, SE, SRHO, SP, SC, SM, SH = range(8)
 STATE_ROWS = ("r", "u", "e", "rho", "p", "c", "m", "h")
-# rows of a rates array Q (QRHO: the SPH estimate of drho/dt, eq. 2, also under summation density)
-QRHO, QU, QE, QX, QV, QPL, QPR = range(7)
-RATE_ROWS = ("compression", "du", "de", "drift", "vsig", "power_left", "power_right")
+# rows of a rates array Q (QRHO: the SPH estimate of drho/dt, eq. 2, also under summation density); the
+# compatible energy update (sph.energy = "compatible", sph.fused) adds: QS, the coefficient s_i of u_i in de_i
+# (sum_j s_ij); QEO, QEK: de_i of the next opening kick, QEO + (its centred-velocity shift) QEK; QKL, QKR:
+# m_i (du_i + s_i) due to each end's ghosts (how the ghost power moves with u_i)
+QRHO, QU, QE, QX, QV, QPL, QPR, QS, QEO, QEK, QKL, QKR = range(12)
+RATE_ROWS = ("compression", "du", "de", "drift", "vsig", "power_left", "power_right",
+             "de_du", "de_open", "de_kick", "kick_left", "kick_right")
 # rows of the packed, ghost-extended array X (left ghosts, the real particles, right ghosts)
-XR, XU, XRHO, XP, XC, XH, XM, XA, XRNU, XW, XMU = range(11)
-NX = 11  # ... r, u, rho, p, c, h, m, a = p / rho^2, r^nu, w = r^nu u, mu = m / r^nu
+XR, XU, XRHO, XP, XC, XH, XM, XA, XRNU, XW, XMU, XE = range(12)
+NX = 12  # ... r, u, rho, p, c, h, m, a = p / rho^2, r^nu, w = r^nu u, mu = m / r^nu, e
 # rows of the half-step array H of the leapfrog
 HU, HE = range(2)  # u and e after the opening kick
 # rows of the time-step limits T, in the order of the criteria
@@ -93,10 +99,12 @@ NOT_POSITIVE = 2
 NEGATIVE_ENERGY = 4
 NOT_ORDERED = 8
 
-# slots of the report of the fused step
+# slots of the report of the fused step (the powers of the ghosts at the velocities of the rates; the compatible
+# update: the power of the closing kick, and how the next opening kick's power grows with its step)
 (POWER_LEFT, POWER_RIGHT, GHOSTS_LEFT, GHOSTS_RIGHT,
- DT_SIGNAL, AT_SIGNAL, DT_FORCE, AT_FORCE, DT_COMPRESSION, AT_COMPRESSION) = range(10)
-STEP_REPORT = 10
+ DT_SIGNAL, AT_SIGNAL, DT_FORCE, AT_FORCE, DT_COMPRESSION, AT_COMPRESSION,
+ CLOSE_LEFT, CLOSE_RIGHT, KICK_LEFT, KICK_RIGHT, OFFSETS_NEEDED) = range(15)
+STEP_REPORT = 15
 LIMIT_SLOTS = DT_SIGNAL  # the limits: (dt, particle) per criterion of LIMITS from here on
 
 

@@ -53,7 +53,17 @@ pair gets the viscosity of that approach (mu_ii = h (2u_i)(2r_i) /
 stops a cold shell from passing through the centre.  The paper prints the
 denominator as rbar^nu (r_i - r_j)^2 + eta^2 h^2, which for nu > 0 adds
 terms of different dimensions; with rbar^nu factored out mu_ij is a
-velocity in every geometry.  For nu = 0 both agree.  XSPH (Monaghan 1989)::
+velocity in every geometry.  For nu = 0 both agree.
+
+The jump of w = r^nu u is not zero in a uniform flow toward the axis
+(w_i - w_j ~ nu u (r_i - r_j) / r): the paper's viscosity heats gas that
+only converges, e.g. the cold inflow of Noh's problem, whose entropy then
+stays too high behind the shock.  The ``radial`` viscosity measures the jump
+of u instead (the Monaghan & Gingold 1983 form, as spherical SPH codes use
+it), mu_ij = h (u_i - u_j)(r_i - r_j) / ((r_i - r_j)^2 + eta^2 h^2) where
+(u_i - u_j)(r_i - r_j) < 0, and keeps the paper's test of compression on
+top, so that its heating stays positive.  For nu = 0 both are one formula.
+XSPH (Monaghan 1989)::
 
     dr_i/dt = u_i + eps sum_j (mu_j / rho_ij) (u_j - u_i) W_ij
 
@@ -76,15 +86,16 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-from sph1d.names import FORMULATIONS
+from sph1d.names import FORMULATIONS, VISCOSITIES
 from sph1d.sph.averaged import averaged_kernel
 from sph1d.sph.kernels import SIGMA, power, shape
 from sph1d.sph.layout import (
-    NEGATIVE_ENERGY, NOT_FINITE, NOT_POSITIVE, XA, XC, XH, XM, XMU, XR, XRHO, XRNU, XU, XW,
+    NEGATIVE_ENERGY, NOT_FINITE, NOT_POSITIVE, XA, XC, XE, XH, XM, XMU, XP, XR, XRHO, XRNU, XU, XW,
 )
 
 PAPER = FORMULATIONS.code("paper")
 OMANG = FORMULATIONS.code("omang")
+RADIAL = VISCOSITIES.code("radial")
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -101,6 +112,31 @@ def near_axis(P, r, h):
 def interact(d, hij):
     """The pair test of every loop: |r_i - r_j| < 2 h_ij."""
     return not (abs(d) >= 2.0 * hij)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def pair_mu(P, d, hij, dw, du, rbar_nu):
+    """mu_ij (<= 0) of a pair that the compression test has found approaching.
+
+    paper:  mu = -h |(w_i - w_j)(r_i - r_j)| / (rbar^nu ((r_i - r_j)^2 + eta^2 h^2))
+    radial: mu = h (u_i - u_j)(r_i - r_j) / ((r_i - r_j)^2 + eta^2 h^2) where (u_i - u_j)(r_i - r_j) < 0, else 0
+    """
+    soft = d * d + P.eta * P.eta * hij * hij
+    if P.viscosity == RADIAL:
+        return hij * du * d / soft if du * d < 0.0 else 0.0
+    return -abs(hij * dw * d) / (rbar_nu * soft)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def conduction(P, p, rhoij, grad):
+    """The conductive heating of i by j and its signal speed: (alpha_c v_c (e_i - e_j) grad / rho_ij, v_c),
+    v_c = sqrt(|p_i - p_j| / rho_ij) (Price 2008).
+
+    ``grad`` (<= 0) is the pair's kernel derivative with the mass of j; m_i grad is
+    symmetric in i and j, so that the pair's heat leaves one particle and enters the other.
+    """
+    vc = math.sqrt(abs(p.pi - p.pj) / rhoij)
+    return P.conductivity * vc * (p.ei - p.ej) * grad / rhoij, vc
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -138,6 +174,10 @@ class Pair(NamedTuple):
     rhoj: float
     ai: float  # p / rho^2
     aj: float
+    pi: float
+    pj: float
+    ei: float  # specific internal energy
+    ej: float
     mj: float  # mass per unit angle
     mu_j: float  # linear mass m / r^nu
     rnu_j: float  # r_j^nu
@@ -152,7 +192,8 @@ def load_pair(X, i, j, nu):
     keeps the loop from becoming SIMD code).
     """
     return Pair(X[XR, i], X[XR, j], X[XH, i], X[XH, j], X[XU, i], X[XU, j], X[XW, i], X[XW, j], X[XC, i], X[XC, j],
-                X[XRHO, i], X[XRHO, j], X[XA, i], X[XA, j], X[XM, j], X[XMU, j], 1.0 if nu == 0 else X[XRNU, j])
+                X[XRHO, i], X[XRHO, j], X[XA, i], X[XA, j], X[XP, i], X[XP, j], X[XE, i], X[XE, j], X[XM, j],
+                X[XMU, j], 1.0 if nu == 0 else X[XRNU, j])
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -183,13 +224,13 @@ def _xsph(p, rhoij, hij, f, kind):
 def classical_terms(p, P, v, nu, kind):
     """The classical pair with linear masses (the paper's eqs. 2-4) and the Kuropatenko viscosity.
 
-    Returns (near, t_rho, t_u, t_e, t_x, v), as :func:`pair_terms`.
+    Returns (near, t_rho, t_u, t_e, t_x, v, s, c), as :func:`pair_terms`.
     """
     d, hij, near, dw, cij, rhoij, v = _pair_common(p, v)
     f, df = shape(kind, 1, abs(d) / hij)
-    eta = P.eta
-    mu = hij * dw * d / (power(0.5 * (p.ri + p.rj), nu) * (d * d + eta * eta * hij * hij))
-    approaching = dw * d < 0.0
+    rbar_nu = power(0.5 * (p.ri + p.rj), nu)
+    mu = pair_mu(P, d, hij, dw, p.ui - p.uj, rbar_nu) if dw * d < 0.0 else 0.0
+    approaching = mu < 0.0
     visc = viscosity(P, mu, cij, rhoij) if approaching else 0.0
     if near and approaching:
         v = max(v, viscous_signal(P, p.ci, mu))
@@ -198,8 +239,13 @@ def classical_terms(p, P, v, nu, kind):
     flux = dw / p.rnu_j
     t_rho = p.mu_j * flux * dwdr
     t_u = -p.mu_j * (p.ai + p.aj + visc) * dwdr
-    t_e = p.mu_j * flux * (p.ai + 0.5 * visc) * dwdr
-    return near, t_rho, t_u, t_e, _xsph(p, rhoij, hij, f, kind), v
+    heat, vc = conduction(P, p, rhoij, rbar_nu / power(p.ri, nu) * p.mu_j * g)
+    if near:
+        v = max(v, P.conductivity * vc)
+    t_e = p.mu_j * flux * (p.ai + 0.5 * visc) * dwdr + heat
+    c = -p.mu_j * (p.ai + 0.5 * visc) * dwdr  # t_e = s u_i + c u_j + heat
+    s = -c * (power(p.ri, nu) / p.rnu_j)
+    return near, t_rho, t_u, t_e, _xsph(p, rhoij, hij, f, kind), v, s, c
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -209,7 +255,7 @@ def averaged_terms(p, P, v, same, nu, kind, k_i, k_j):
 
     ``k_i``, ``k_j``: dK/dr_i and dK/dr_j of the averaged kernel K(r_i, r_j; h_ij)
     (:func:`sph1d.sph.averaged.averaged_kernel`), which the caller computes.
-    Returns (near, t_rho, t_u, t_e, t_x, v), as :func:`pair_terms`.
+    Returns (near, t_rho, t_u, t_e, t_x, v, s, c), as :func:`pair_terms`.
     """
     d, hij, near, dw, cij, rhoij, v = _pair_common(p, v)
     ri, ui, eta = p.ri, p.ui, P.eta
@@ -219,15 +265,19 @@ def averaged_terms(p, P, v, same, nu, kind, k_i, k_j):
         if same:  # the shell closing on itself: its far side at -r moves at -u
             mu = -abs(hij * 4.0 * ui * ri / (4.0 * ri * ri + eta * eta * hij * hij))
         else:
-            mu = -abs(hij * dw * d / power(0.5 * (ri + p.rj), nu) / (d * d + eta * eta * hij * hij))
+            mu = pair_mu(P, d, hij, dw, p.ui - p.uj, power(0.5 * (ri + p.rj), nu))
         visc = viscosity(P, mu, cij, rhoij)
-        if near:
+        if near and mu < 0.0:
             v = max(v, viscous_signal(P, p.ci, mu))
     t_rho = p.mj * div
     t_u = -p.mj * (p.ai + p.aj + visc) * k_i
-    t_e = p.mj * (p.ai + 0.5 * visc) * div
+    heat, vc = conduction(P, p, rhoij, -0.5 * p.mj * abs(k_i - k_j))
+    if near:
+        v = max(v, P.conductivity * vc)
+    t_e = p.mj * (p.ai + 0.5 * visc) * div + heat
     f = shape(kind, 1, abs(d) / hij)[0]
-    return near, t_rho, t_u, t_e, _xsph(p, rhoij, hij, f, kind), v
+    work = p.mj * (p.ai + 0.5 * visc)  # t_e = s u_i + c u_j + heat
+    return near, t_rho, t_u, t_e, _xsph(p, rhoij, hij, f, kind), v, work * k_i, work * k_j
 
 
 @njit(cache=True, error_model="numpy")
@@ -237,10 +287,12 @@ def pair_terms(X, i, j, P, v, axis_i, same):
     ``v`` is the signal speed of i so far; ``axis_i``: i uses the averaged
     kernel (:func:`averaged_terms`, else :func:`classical_terms`); ``same``:
     j is i (the self pair of a shell near the axis).  Returns (near, t_rho,
-    t_u, t_e, t_x, v): near is False if the pair does not interact (the
+    t_u, t_e, t_x, v, s, c): near is False if the pair does not interact (the
     caller drops the terms), t_x the XSPH term before the factor eps (the
     caller drops the self term), v the signal speed of i updated with this
-    pair.
+    pair, s and c the factors of u_i and u_j in t_e (t_e = s u_i + c u_j +
+    the conduction; the compatible energy update evaluates them at
+    time-centred velocities).
 
     This is a call (the gather loops share one compiled copy); the
     vectorised loops inline :func:`classical_terms` and

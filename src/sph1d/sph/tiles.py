@@ -25,9 +25,9 @@ from __future__ import annotations
 
 from numba import njit, uint64
 
-from sph1d.sph.gather import density_row, ghost_power, rates_row
+from sph1d.sph.gather import COMPATIBLE, density_row, ghost_power, rates_row
 from sph1d.sph.kernels import CUBIC
-from sph1d.sph.layout import QE, QPL, QPR, QRHO, QU, QV, QX, XC, XH, XM, XMU, XR
+from sph1d.sph.layout import QE, QKL, QKR, QPL, QPR, QRHO, QU, QV, QX, XC, XH, XM, XMU, XR
 from sph1d.sph.averaged import shell_kernel
 from sph1d.sph.physics import (
     OMANG, averaged_density_term, averaged_terms, classical_density_term, classical_terms, load_pair, near_axis,
@@ -53,7 +53,7 @@ def _classical_offset(X, Q, first, lo, hi, k, P, nu, xsph_on):
         i = i0 + t
         j = j0 + t
         o = o0 + t
-        near, t_rho, t_u, t_e, t_x, v = classical_terms(load_pair(X, i, j, nu), P, Q[QV, o], nu, kind)
+        near, t_rho, t_u, t_e, t_x, v, s, c = classical_terms(load_pair(X, i, j, nu), P, Q[QV, o], nu, kind)
         Q[QRHO, o] += t_rho if near else 0.0
         Q[QU, o] += t_u if near else 0.0
         Q[QE, o] += t_e if near else 0.0
@@ -77,7 +77,7 @@ def _averaged_offset(X, Q, first, lo, hi, k, P, same, xsph_on):
         o = o0 + t
         p = load_pair(X, i, j, 2)
         kval, k_i, k_j = shell_kernel(CUBIC, p.ri, p.rj, pair_h(p.hi, p.hj))
-        near, t_rho, t_u, t_e, t_x, v = averaged_terms(p, P, Q[QV, o], same, 2, CUBIC, k_i, k_j)
+        near, t_rho, t_u, t_e, t_x, v, s, c = averaged_terms(p, P, Q[QV, o], same, 2, CUBIC, k_i, k_j)
         Q[QRHO, o] += t_rho if near else 0.0
         Q[QU, o] += t_u if near else 0.0
         Q[QE, o] += t_e if near else 0.0
@@ -179,14 +179,16 @@ def _averaged_density_tile(X, rho, spans, first, a, b, k_max):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _averaged_vector(P):
-    """The sphere's averaged-kernel pairs of the Omang formulation, cubic spline: vectorised."""
-    return P.vector and P.nu == 2 and P.kernel == CUBIC and P.formulation == OMANG
+    """The sphere's averaged-kernel pairs of the Omang formulation, cubic spline: vectorised (not yet
+    with the compatible energy update, which keeps every pair's c_ij)."""
+    return P.vector and P.nu == 2 and P.kernel == CUBIC and P.formulation == OMANG and P.energy != COMPATIBLE
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _classical_vector(P):
-    """Classical pairs (the paper's formulation, every planar pair): vectorised."""
-    return P.vector and not (P.nu > 0 and P.formulation == OMANG)
+    """Classical pairs (the paper's formulation, every planar pair): vectorised (not yet with the
+    compatible energy update)."""
+    return P.vector and not (P.nu > 0 and P.formulation == OMANG) and P.energy != COMPATIBLE
 
 
 @njit(cache=True, error_model="numpy")
@@ -210,10 +212,16 @@ def tile_density(X, rho, spans, nx, first, a, b, k_max, P):
 
 
 @njit(cache=True, error_model="numpy")
-def tile_rates(X, Q, spans, nx, first, last, a, b, k_max, P):
-    """Rates of the real particles a..b-1 (real indices) into Q; returns their ghost power (left, right)."""
+def tile_rates(X, Q, C, spans, nx, first, last, a, b, k_max, P):
+    """Rates of the real particles a..b-1 (real indices) into Q; returns their ghost power (left, right).
+
+    The compatible energy update: also the pairs' c_ij into C (columns a..b-1, offsets up to k_max,
+    which C must have room for) and s_i into Q[QS].
+    """
     classical = _classical_vector(P)
     averaged = _averaged_vector(P)
+    if P.energy == COMPATIBLE:
+        C[:, a:b] = 0.0
     if classical:
         _classical_tile(X, Q, spans, first, first + a, first + b, k_max, P)
     elif averaged:
@@ -222,11 +230,13 @@ def tile_rates(X, Q, spans, nx, first, last, a, b, k_max, P):
         for i in range(first + a, first + b):
             axis_i = near_axis(P, X[XR, i], X[XH, i])
             if axis_i or not classical:
-                rates_row(X, Q, i - first, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, axis_i, P)
+                rates_row(X, Q, C, i - first, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, axis_i, P)
     for o in range(a, b):
         Q[QX, o] = P.xsph * Q[QX, o]
         Q[QPL, o] = 0.0
         Q[QPR, o] = 0.0
+        Q[QKL, o] = 0.0
+        Q[QKR, o] = 0.0
     if not P.uses_energy:
         for o in range(a, b):
             Q[QE, o] = 0.0
