@@ -1,6 +1,7 @@
 """The command line: files, columns, summaries, and the other subcommands."""
 
 import csv
+import re
 import tomllib
 
 import h5py
@@ -64,7 +65,7 @@ def test_list_and_show_config(capsys):
     text = capsys.readouterr().out
     data = tomllib.loads(text)
     assert data["problem"]["name"] == "blast" and data["sph"]["xsph"] == 0.5
-    assert "# linear viscosity coefficient" in text  # every key carries its doc
+    assert re.search(r"^alpha = \S+ +# .*linear viscosity coefficient$", text, re.M)  # every key carries its doc
 
 
 def test_exact_table(tmp_path, capsys):

@@ -59,6 +59,7 @@ CHOICES = {
     ("sph", "kernel"): names.KERNELS,
     ("sph", "density"): names.DENSITIES,
     ("sph", "smoothing"): names.SMOOTHINGS,
+    ("sph", "scheme"): names.SCHEMES,
     ("engine", "path"): names.ENGINE_PATHS,
 }
 

@@ -5,10 +5,15 @@ The public API::
     import sph1d
     config = sph1d.load_config("sod", nu=2, n=600, overrides=["sph.alpha=1.5"])
     config.sph.formulation = "paper"          # any field can be changed
+    noh = sph1d.load_config("noh", nu=2, overrides=["sph.scheme=paper"])     # a whole set of fields by one name
+    noh = sph1d.apply_overrides(noh, ["sph.scheme=classic", "sph.alpha=2"])  # after loading too; alpha wins
     simulation = sph1d.Simulation(config)
     result = simulation.run()                 # a RunResult: final state, snapshots, balance
     result.final.density, result.snapshots    # arrays, no files
     comparison, profile, l1 = simulation.compare(result.final)   # exact or reference, L1(rho)
+
+A scheme (``sph.scheme``, :mod:`sph1d.schemes`) named in the overrides or in a TOML file sets its
+fields (a field given beside it wins); assigning ``config.sph.scheme`` changes only the name.
 """
 
 from __future__ import annotations

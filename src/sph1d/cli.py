@@ -1,7 +1,7 @@
 """The command line, ``sph1d``: the only place that prints or exits.
 
-    sph1d list                          the built-in problems
-    sph1d show-config PROBLEM [--nu]    its full annotated default config (TOML)
+    sph1d list [--schemes]              the built-in problems (the named schemes and their values)
+    sph1d show-config PROBLEM [...]     its full annotated config (TOML), resolved as a run would
     sph1d run PROBLEM_OR_TOML [...]     run; write OUTDIR/<name>.h5, .csv, .png
     sph1d exact PROBLEM --t T [...]     the exact solution as a table
     sph1d converge PROBLEM [...]        L1(rho) and practical orders over resolutions
@@ -23,8 +23,9 @@ from pathlib import Path
 
 from sph1d.jit_cache import nothing_compiled
 from sph1d._version import __version__
-from sph1d.config import ConfigError, to_toml
-from sph1d.problems import PROBLEMS, default_config, load_config, parameter_docs
+from sph1d import names, schemes
+from sph1d.config import SCHEME_FIELDS, ConfigError, to_toml
+from sph1d.problems import PROBLEMS, load_config, parameter_docs
 
 EXIT_BAD_INPUT = 2
 EXIT_RUN_FAILED = 3
@@ -57,11 +58,12 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"sph1d {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    sub.add_parser("list", help="list the built-in problems")
+    listing = sub.add_parser("list", help="list the built-in problems")
+    listing.add_argument("--schemes", action="store_true", help="list the named schemes (sph.scheme) and their values instead")
 
-    show = sub.add_parser("show-config", help="print a problem's annotated default configuration")
-    show.add_argument("problem")
-    show.add_argument("--nu", type=_nu, help="geometry (default: the problem's first)")
+    show = sub.add_parser("show-config", help="print the annotated configuration of a problem or a TOML file, resolved")
+    show.add_argument("source", metavar="PROBLEM_OR_TOML")
+    _config_args(show, "number of particles")
 
     run = sub.add_parser("run", help="run a problem or a TOML file")
     run.add_argument("source", metavar="PROBLEM_OR_TOML")
@@ -160,6 +162,8 @@ def _main_thread() -> bool:
 
 
 def cmd_list(args) -> int:
+    if args.schemes:
+        return _list_schemes()
     width = max(map(len, PROBLEMS))
     for name, module in PROBLEMS.items():
         geometries = ",".join(map(str, module.GEOMETRIES))
@@ -167,9 +171,24 @@ def cmd_list(args) -> int:
     return 0
 
 
+def _list_schemes() -> int:
+    """Each scheme with its doc, then a table of the values it sets: a field a row, a scheme a column."""
+    width = max(map(len, names.SCHEMES))
+    print(f"{names.SCHEMES.key} (default {schemes.DEFAULT}; a field set beside it or later wins):")
+    for name, doc in names.SCHEMES.items():
+        print(f"  {name:<{width}}  {doc}")
+    rows = [["field", *names.SCHEMES]] + [[key, *(str(schemes.VALUES[name][key]) for name in names.SCHEMES)]
+                                          for key in SCHEME_FIELDS]
+    widths = [max(len(row[k]) for row in rows) for k in range(len(rows[0]))]
+    print()
+    for row in rows:
+        print("  " + "  ".join(f"{cell:<{w}}" for cell, w in zip(row, widths)).rstrip())
+    return 0
+
+
 def cmd_show_config(args) -> int:
-    config = default_config(args.problem, args.nu)
-    print(to_toml(config, param_docs=parameter_docs(args.problem)))
+    config = load_config(args.source, nu=args.nu, n=args.n, t_end=args.t_end, overrides=args.set)
+    print(to_toml(config, param_docs=parameter_docs(config.problem.name)))
     return 0
 
 

@@ -6,6 +6,17 @@ resolved configuration is written into every output file so a run can be
 repeated.  Command-line overrides are ``section.key=value`` with the value
 parsed as a TOML literal (a bare word is taken as a string only where a
 string is expected).
+
+Schemes (``sph.scheme``, the mappings of :mod:`sph1d.schemes`): naming a
+scheme sets every field of it.  Settings come in layers, each over the one
+before: the problem's defaults, the TOML file, the command line (``n``,
+``t_end`` and the overrides together).  Within a layer a scheme named there
+is applied first, so a field given in the same layer or a later one wins
+over the scheme, in any order; a scheme named on the command line sets its
+fields over those of the file (which, when written by ``sph1d show-config``
+or by a run, holds every field).  Assigning ``config.sph.scheme`` directly
+changes only the name: name a scheme with :func:`apply_overrides`.  The
+schema's defaults of the scheme's fields are those of the default scheme.
 """
 
 from __future__ import annotations
@@ -18,7 +29,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from sph1d import names
+from sph1d import names, schemes
 
 
 class ConfigError(ValueError):
@@ -41,6 +52,11 @@ def choice(registry: names.Names, default: str, what: str):
     """A field that names one entry of a registry of :mod:`sph1d.names`; its doc lists the entries."""
     listing = ", ".join(f"{name} ({doc})" for name, doc in registry.items())
     return option(default, f"{what}: {listing}", choices=tuple(registry))
+
+
+SCHEME_KEY = "sph.scheme"
+SCHEME_FIELDS = tuple(schemes.VALUES[schemes.DEFAULT])  # the fields that every scheme sets
+_BY_DEFAULT = schemes.VALUES[schemes.DEFAULT]
 
 
 @dataclass
@@ -109,7 +125,7 @@ class TimeSection:
     t_start: float = option(0.0, "start time")
     t_end: float = option(0.2, "end time")
     outputs: list = option([], "extra snapshot times between t_start and t_end (t_end is always written)", kind="float_list")
-    integrator: str = choice(names.INTEGRATORS, "leapfrog", "time integrator")
+    integrator: str = choice(names.INTEGRATORS, _BY_DEFAULT["time.integrator"], "time integrator")
     courant: float = option(0.3, "Courant number of the signal-speed and compression limits")
     force_factor: float = option(0.25, "factor of the acceleration limit sqrt(h/|a|)")
     dt_max: float = option(math.inf, "largest allowed time step")
@@ -122,15 +138,18 @@ class TimeSection:
 class SPHSection:
     """[sph]: the discretisation."""
 
-    formulation: str = choice(names.FORMULATIONS, "omang", "formulation")
-    kernel: str = choice(names.KERNELS, "cubic", "smoothing kernel of support 2h")
-    density: str = choice(names.DENSITIES, "summation", "density")
-    h_factor: float = option(2.0, "h = h_factor * (local particle spacing)")
-    smoothing: str = choice(names.SMOOTHINGS, "spacing", "local spacing")
-    alpha: float = option(1.0, "linear viscosity coefficient")
-    beta: float = option(2.0, "quadratic viscosity coefficient")
-    eta: float = option(0.1, "viscosity softening eta (in units of h)")
-    axis_factor: float = option(3.0, "paper formulation: averaged kernel where r < axis_factor * h (the paper: 2)")
+    scheme: str = choice(names.SCHEMES, schemes.DEFAULT, "a named set of the choices marked [from scheme] "
+                         "(a field set beside it or later wins)")
+    formulation: str = choice(names.FORMULATIONS, _BY_DEFAULT["sph.formulation"], "formulation")
+    kernel: str = choice(names.KERNELS, _BY_DEFAULT["sph.kernel"], "smoothing kernel of support 2h")
+    density: str = choice(names.DENSITIES, _BY_DEFAULT["sph.density"], "density")
+    h_factor: float = option(_BY_DEFAULT["sph.h_factor"], "h = h_factor * (local particle spacing)")
+    smoothing: str = choice(names.SMOOTHINGS, _BY_DEFAULT["sph.smoothing"], "local spacing")
+    alpha: float = option(_BY_DEFAULT["sph.alpha"], "linear viscosity coefficient")
+    beta: float = option(_BY_DEFAULT["sph.beta"], "quadratic viscosity coefficient")
+    eta: float = option(_BY_DEFAULT["sph.eta"], "viscosity softening eta (in units of h)")
+    axis_factor: float = option(_BY_DEFAULT["sph.axis_factor"],
+                                "paper formulation: averaged kernel where r < axis_factor * h (the paper: 2)")
     xsph: float = option(0.0, "XSPH particle-motion factor epsilon (0 = off; the paper uses it for blast waves)")
 
 
@@ -179,6 +198,7 @@ class Config:
 
 SECTIONS = {f.name: f.type for f in dataclasses.fields(Config)}
 REGION_KEYS = ("r_max", "density", "velocity", "pressure", "specific_internal_energy")
+
 
 
 # -- typed assignment ------------------------------------------------------------
@@ -234,7 +254,7 @@ def _coerce(where: str, kind: str, choices, value):
 
 
 def set_value(config: Config, dotted: str, value) -> None:
-    """Set ``section.key`` (or ``problem.<param>``) to ``value``, type-checked."""
+    """Set ``section.key`` (or ``problem.<param>``) to ``value``, type-checked; ``sph.scheme`` sets its fields too."""
     parts = dotted.split(".")
     if len(parts) != 2 or not all(parts):
         raise ConfigError(f"{dotted!r}: expected section.key (sections: {', '.join(SECTIONS)})")
@@ -250,7 +270,44 @@ def set_value(config: Config, dotted: str, value) -> None:
         known = [n for n in names if n != "params"]
         raise ConfigError(f"unknown key {dotted!r}; [{section}] has: {', '.join(known)}")
     kind, choices = _field_kind(type(target), key)
-    setattr(target, key, _coerce(dotted, kind, choices, value))
+    value = _coerce(dotted, kind, choices, value)
+    if dotted == SCHEME_KEY:
+        for field_key, field_value in schemes.VALUES[value].items():
+            set_value(config, field_key, field_value)
+    setattr(target, key, value)
+
+
+def _set_layer(config: Config, pairs: list[tuple[str, Any]]) -> Config:
+    """A copy of ``config`` with one layer of (section.key, value) set, a scheme named in it first:
+    every field of the layer wins over the scheme, whatever the order."""
+    config = config.copy()
+    for dotted, value in sorted(pairs, key=lambda pair: pair[0] != SCHEME_KEY):
+        set_value(config, dotted, value)
+    return config
+
+
+def check_schemes(values: dict[str, dict[str, Any]]) -> None:
+    """Raise RuntimeError unless ``values`` holds a mapping for every name of :data:`sph1d.names.SCHEMES`,
+    each setting the fields of the default scheme to values of the field's type and choices (an import-time check)."""
+    names.SCHEMES.require(values, "the schemes of sph1d.schemes")
+    config = Config()
+    for name, mapping in values.items():
+        missing, extra = set(SCHEME_FIELDS) - set(mapping), set(mapping) - set(SCHEME_FIELDS)
+        if missing or extra:
+            raise RuntimeError(f"scheme {name!r} does not set the fields of {schemes.DEFAULT!r}: "
+                               f"missing {sorted(missing) or 'none'}, extra {sorted(extra) or 'none'}")
+        for dotted, value in mapping.items():
+            try:
+                set_value(config, dotted, value)
+            except ConfigError as err:
+                raise RuntimeError(f"scheme {name!r}: {err}") from None
+            section, key = dotted.split(".")
+            typed = getattr(getattr(config, section), key)
+            if type(typed) is not type(value):
+                raise RuntimeError(f"scheme {name!r}: {dotted} = {value!r} must be written as {typed!r}")
+
+
+check_schemes(schemes.VALUES)
 
 
 def parse_override(text: str) -> tuple[str, Any]:
@@ -267,17 +324,15 @@ def parse_override(text: str) -> tuple[str, Any]:
 
 
 def apply_overrides(config: Config, overrides: list[str]) -> Config:
-    """Return a copy of ``config`` with 'section.key=value' overrides applied."""
-    config = config.copy()
-    for text in overrides:
-        key, value = parse_override(text)
-        set_value(config, key, value)
-    return config
+    """Return a copy of ``config`` with 'section.key=value' overrides applied, as one layer:
+    a scheme named among them first, then the other keys in order."""
+    return _set_layer(config, [parse_override(text) for text in overrides])
 
 
 def update_from_dict(config: Config, data: dict, source: str = "config") -> Config:
-    """Return a copy of ``config`` updated with a nested dict (as read from TOML)."""
-    config = config.copy()
+    """Return a copy of ``config`` updated with a nested dict (as read from TOML), as one layer:
+    a scheme named in it first, then the other keys in order."""
+    pairs = []
     for section, values in data.items():
         if section not in SECTIONS:
             raise ConfigError(f"{source}: unknown section [{section}]; known: {', '.join(SECTIONS)}")
@@ -286,8 +341,8 @@ def update_from_dict(config: Config, data: dict, source: str = "config") -> Conf
         for key, value in values.items():
             if section == "problem" and key == "params":
                 raise ConfigError(f"{source}: write problem parameters directly in [problem], not in problem.params")
-            set_value(config, f"{section}.{key}", value)
-    return config
+            pairs.append((f"{section}.{key}", value))
+    return _set_layer(config, pairs)
 
 
 def read_toml(path: str | Path) -> dict:
@@ -332,6 +387,7 @@ def validate(config: Config) -> None:
     need(t.dt_max > 0.0, f"time.dt_max = {t.dt_max!r} must be > 0")
     need(t.block_size >= 1, f"time.block_size = {t.block_size!r} must be >= 1")
     need(0.0 < t.dt_min < 1.0, f"time.dt_min = {t.dt_min!r} must be in (0, 1)")
+    need(s.scheme in names.SCHEMES, f"sph.scheme = {s.scheme!r} is not one of {names.SCHEMES.listing()}")
     need(s.h_factor > 0.0, f"sph.h_factor = {s.h_factor!r} must be > 0")
     for name in ("alpha", "beta", "eta", "xsph"):
         value = getattr(s, name)
@@ -419,8 +475,12 @@ def _toml_value(value) -> str:
 
 
 def to_toml(config: Config, *, comments: bool = True, param_docs: dict[str, str] | None = None) -> str:
-    """The configuration as TOML; with ``comments``, every key carries its one-line doc."""
+    """The configuration as TOML; with ``comments``, every key carries its one-line doc, and each field of
+    the scheme says whether it has the scheme's value."""
     lines = []
+    scheme = config.sph.scheme
+    if comments:
+        names.SCHEMES.code(scheme)  # an unknown name raises ValueError here
     if comments and config.problem.description:
         lines.append(f"# {config.problem.name}: {config.problem.description}")
         lines.append("")
@@ -440,7 +500,13 @@ def to_toml(config: Config, *, comments: bool = True, param_docs: dict[str, str]
                     lines.append(f"    {_toml_value(region)},")
                 lines.append("]")
                 continue
-            lines.append(_line(f.name, value, f.metadata["doc"], comments))
+            doc = f.metadata["doc"]
+            dotted = f"{section_field.name}.{f.name}"
+            if comments and dotted in SCHEME_FIELDS:
+                by_scheme = schemes.VALUES[scheme][dotted]
+                tag = f'from scheme "{scheme}"' if value == by_scheme else f'overrides scheme "{scheme}": {_toml_value(by_scheme)}'
+                doc = f"[{tag}] {doc}"
+            lines.append(_line(f.name, value, doc, comments))
         lines.append("")
     return "\n".join(lines)
 

@@ -122,6 +122,12 @@ SMOOTHINGS = Names("sph.smoothing", {
     "mass": "the width m / (r^nu rho)",
 })
 
+SCHEMES = Names("sph.scheme", {
+    "paper": "Zubov & Lebedev as published, for reproduction",
+    "classic": "sph1d's measured choices: Omang's kernels, summation density, leapfrog",
+    "best": "the best measured choices; for now those of classic",
+})
+
 ENGINE_PATHS = Names("engine.path", {
     "auto": "fused where supported",
     "fused": "one compiled call per step",

@@ -1,0 +1,63 @@
+"""The named schemes: whole sets of numerical choices, each chosen by one name (``sph.scheme``).
+
+A scheme is a mapping ``"section.key" -> value``, one entry per field, and
+every scheme sets the same fields (the keys of ``VALUES[DEFAULT]``), so that
+what a scheme gives never depends on what was set before it.  The names and
+their one-line docs are :data:`sph1d.names.SCHEMES`; :mod:`sph1d.config`
+checks at import that these mappings match them, applies a scheme where one
+is named (its fields, then every field given explicitly beside it or later:
+:func:`sph1d.config.set_value`), and takes the schema's defaults of these
+fields from the default scheme.  What is not numerics of the discretisation
+stays out of the schemes: a problem's own choices (``sph.xsph`` of the blast
+waves, the block steps of the point explosion), the Courant number, the
+engine.  Problem modules set no field of a scheme (a test checks), so a run
+that names no scheme runs the default scheme exactly.
+
+``DEFAULT`` is ``classic``, sph1d's measured choices before schemes existed,
+so that naming no scheme changes no result.  ``best`` becomes the default
+once its new ingredients (a viscosity variant, conductivity) are measured
+against ``classic`` on the verification problems; until then it holds the
+same values.  Write a value as the field's type (2.0, not 2, for a float).
+"""
+
+DEFAULT = "classic"
+
+VALUES = {
+    # docs/reproduction.md, "What the paper does not state": kernel, h and the smoothing are sph1d's choices
+    "paper": {
+        "sph.formulation": "paper",      # classical pairs with linear masses, averaged kernels near the axis
+        "sph.kernel": "cubic",           # "a classical symmetric kernel"
+        "sph.density": "continuity",     # eq. (2)
+        "sph.h_factor": 2.0,
+        "sph.smoothing": "spacing",
+        "sph.alpha": 1.0,
+        "sph.beta": 2.0,
+        "sph.eta": 0.1,
+        "sph.axis_factor": 2.0,          # the averaged kernels for r < 2h
+        "time.integrator": "euler",      # the explicit step, r moved with the new velocity
+    },
+    "classic": {
+        "sph.formulation": "omang",
+        "sph.kernel": "cubic",
+        "sph.density": "summation",
+        "sph.h_factor": 2.0,
+        "sph.smoothing": "spacing",
+        "sph.alpha": 1.0,
+        "sph.beta": 2.0,
+        "sph.eta": 0.1,
+        "sph.axis_factor": 3.0,
+        "time.integrator": "leapfrog",
+    },
+    "best": {
+        "sph.formulation": "omang",
+        "sph.kernel": "cubic",
+        "sph.density": "summation",
+        "sph.h_factor": 2.0,
+        "sph.smoothing": "spacing",
+        "sph.alpha": 1.0,
+        "sph.beta": 2.0,
+        "sph.eta": 0.1,
+        "sph.axis_factor": 3.0,
+        "time.integrator": "leapfrog",
+    },
+}
