@@ -61,6 +61,7 @@ CHOICES = {
     ("sph", "energy"): names.ENERGIES,
     ("sph", "density"): names.DENSITIES,
     ("sph", "smoothing"): names.SMOOTHINGS,
+    ("sph", "scheme"): names.SCHEMES,
     ("engine", "path"): names.ENGINE_PATHS,
 }
 
