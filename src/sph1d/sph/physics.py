@@ -63,6 +63,14 @@ of u instead (the Monaghan & Gingold 1983 form, as spherical SPH codes use
 it), mu_ij = h (u_i - u_j)(r_i - r_j) / ((r_i - r_j)^2 + eta^2 h^2) where
 (u_i - u_j)(r_i - r_j) < 0, and keeps the paper's test of compression on
 top, so that its heating stays positive.  For nu = 0 both are one formula.
+In a pair with the averaged kernel it also weights the viscous force toward
+the outer particle, as LLNL Spheral's spherical SPH does (measured there
+and here to sharpen a converging shock)::
+
+    du_i/dt = -sum_j m_j (A_i + A_j + 2 f_i Pi_ij) dK/dr_i,   f_i = r_j / (r_i + r_j)
+    de_i/dt = sum_j m_j (A_i (u_i dK/dr_i + u_j dK/dr_j) + Pi_ij (f_i u_i dK/dr_i + f_j u_j dK/dr_j))
+
+which keeps the pair's energy exact (f_i + f_j = 1).
 XSPH (Monaghan 1989)::
 
     dr_i/dt = u_i + eps sum_j (mu_j / rho_ij) (u_j - u_i) W_ij
@@ -270,12 +278,18 @@ def averaged_terms(p, P, v, same, nu, kind, k_i, k_j):
         if near and mu < 0.0:
             v = max(v, viscous_signal(P, p.ci, mu))
     t_rho = p.mj * div
-    t_u = -p.mj * (p.ai + p.aj + visc) * k_i
     heat, vc = conduction(P, p, rhoij, -0.5 * p.mj * abs(k_i - k_j))
     if near:
         v = max(v, P.conductivity * vc)
-    t_e = p.mj * (p.ai + 0.5 * visc) * div + heat
     f = shape(kind, 1, abs(d) / hij)[0]
+    if P.viscosity == RADIAL:  # the viscous force weighted to the outer particle of the pair
+        f_i = p.rj / (ri + p.rj)
+        t_u = -p.mj * ((p.ai + p.aj) + 2.0 * f_i * visc) * k_i
+        s = p.mj * (p.ai + f_i * visc) * k_i  # t_e = s u_i + c u_j + heat
+        c = p.mj * (p.ai + (1.0 - f_i) * visc) * k_j
+        return near, t_rho, t_u, s * ui + c * p.uj + heat, _xsph(p, rhoij, hij, f, kind), v, s, c
+    t_u = -p.mj * (p.ai + p.aj + visc) * k_i
+    t_e = p.mj * (p.ai + 0.5 * visc) * div + heat
     work = p.mj * (p.ai + 0.5 * visc)  # t_e = s u_i + c u_j + heat
     return near, t_rho, t_u, t_e, _xsph(p, rhoij, hij, f, kind), v, work * k_i, work * k_j
 
