@@ -36,7 +36,7 @@ STEPS = 5
 N = 40
 
 
-def _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph):
+def _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph, viscosity, conductivity):
     r_min = 0.0 if (left == "centre" or nu == 0) else 1.0
     r_max, middle = r_min + 1.0, r_min + 0.5
     if eos == "isothermal":
@@ -51,24 +51,27 @@ def _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph):
         f"boundaries.left_velocity={0.2 if left == 'piston' else 0.0}",
         f"boundaries.right_velocity={-0.2 if right == 'piston' else 0.0}",
         "eos.p_inf=0.1", "problem.compare=none", "engine.threads=1", "time.block_size=16",
+        f"sph.viscosity={viscosity}", f"sph.conductivity={conductivity}",
     ]
 
 
 def _generate():
-    """Every accepted combination; EOS and XSPH rotate so that each of their values is paired with each path."""
+    """Every accepted combination; EOS, XSPH, viscosity and conductivity rotate so that each of their values
+    is paired with each path."""
     cases = []
-    rotation = itertools.cycle(itertools.product(names.EOS, (0.0, 0.5)))
+    rotation = itertools.cycle(itertools.product(names.EOS, (0.0, 0.5), names.VISCOSITIES, (0.0, 1.0)))
     for nu, kernel, formulation, integrator, left, right in itertools.product(
             (0, 1, 2), names.KERNELS, names.FORMULATIONS, names.INTEGRATORS, names.BOUNDARIES, names.BOUNDARIES):
         if nu == 0 and formulation != names.FORMULATIONS.name(0):
             continue  # for nu = 0 the formulations are the same scheme
-        eos, xsph = next(rotation)
-        overrides = _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph)
+        eos, xsph, viscosity, conductivity = next(rotation)
+        overrides = _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph, viscosity, conductivity)
         try:
             sph1d.load_config("custom", nu=nu, n=N, overrides=overrides)
         except ConfigError:
             continue  # a combination the configuration refuses (e.g. a centre on the right)
-        cases.append(pytest.param(nu, overrides, id=f"nu{nu}-{kernel}-{formulation}-{integrator}-{left}-{right}-{eos}"))
+        cases.append(pytest.param(nu, overrides, id=f"nu{nu}-{kernel}-{formulation}-{integrator}-{left}-{right}-{eos}"
+                                                  f"-{viscosity}-c{conductivity}"))
     return cases
 
 
@@ -90,7 +93,7 @@ BLOCK_CASES = [case for case in CASES if _runs_on(BlockStepper, case)]
 
 def test_the_cases_cover_every_registered_name():
     seen = {key: set() for key in ("sph.kernel", "sph.formulation", "time.integrator", "boundaries.left",
-                                   "boundaries.right", "eos.kind")}
+                                   "boundaries.right", "eos.kind", "sph.viscosity", "sph.conductivity")}
     for case in CASES:
         for item in case.values[1]:
             key, value = item.split("=", 1)
@@ -101,6 +104,8 @@ def test_the_cases_cover_every_registered_name():
     assert seen["time.integrator"] == set(names.INTEGRATORS)
     assert seen["boundaries.left"] | seen["boundaries.right"] == set(names.BOUNDARIES)
     assert seen["eos.kind"] == set(names.EOS)
+    assert seen["sph.viscosity"] == set(names.VISCOSITIES)
+    assert seen["sph.conductivity"] == {"0.0", "1.0"}
     assert FUSED_CASES and BLOCK_CASES
 
 

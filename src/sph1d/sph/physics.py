@@ -70,7 +70,9 @@ and here to sharpen a converging shock)::
     du_i/dt = -sum_j m_j (A_i + A_j + 2 f_i Pi_ij) dK/dr_i,   f_i = r_j / (r_i + r_j)
     de_i/dt = sum_j m_j (A_i (u_i dK/dr_i + u_j dK/dr_j) + Pi_ij (f_i u_i dK/dr_i + f_j u_j dK/dr_j))
 
-which keeps the pair's energy exact (f_i + f_j = 1).
+which keeps the pair's energy exact (f_i + f_j = 1); the self pair of a
+shell closing on itself is weighted by W(2 r_i) / W(0), so that it acts
+only where the kernel reaches the far side (r_i < h).
 XSPH (Monaghan 1989)::
 
     dr_i/dt = u_i + eps sum_j (mu_j / rho_ij) (u_j - u_i) W_ij
@@ -272,6 +274,8 @@ def averaged_terms(p, P, v, same, nu, kind, k_i, k_j):
     if div > 0.0:  # the pair's mutual density grows: compression
         if same:  # the shell closing on itself: its far side at -r moves at -u
             mu = -abs(hij * 4.0 * ui * ri / (4.0 * ri * ri + eta * eta * hij * hij))
+            if P.viscosity == RADIAL:  # only as far as the kernel sees the far side: r < h
+                mu *= shape(kind, 1, 2.0 * ri / hij)[0] / shape(kind, 1, 0.0)[0]
         else:
             mu = pair_mu(P, d, hij, dw, p.ui - p.uj, power(0.5 * (ri + p.rj), nu))
         visc = viscosity(P, mu, cij, rhoij)
