@@ -214,7 +214,7 @@ class SPHScheme:
             D[1, first:first + state.n] = Q[QU]
             compatible.ghost_shifts(D, X, self.record, first, state.n, nx)
             compatible.gathers(C, D, Q, first, nx, 0, state.n)
-            compatible.finish(Q, D, Q[QE], Q[QE], first, 0, state.n, 0.0, False, self.eos.uses_energy)
+            compatible.finish(Q, D, Q[QE], Q[QE], state.u, first, 0, state.n, 0.0, False, self.eos.uses_energy)
             _, _, rates.power_left, rates.power_right, rates.kick_left, rates.kick_right = (
                 compatible.powers(Q, C, D, state.m, first, state.n, nx, 0, state.n, 0.0, False))
             rates.de_open, rates.de_kick = Q[QEO], Q[QEK]

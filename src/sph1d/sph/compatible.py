@@ -37,6 +37,16 @@ from numba import njit
 from sph1d.sph.layout import MIRROR, QE, QEK, QEO, QKL, QKR, QPL, QPR, QS, QU, XRNU
 
 
+ROUND_OFF = 1e-12  # of the kinetic energy: how negative a cold particle's e may come out of the update
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def floor(e, u):
+    """e, or 0 where it is negative by round-off only: the update adds differences of kinetic energies,
+    so a cold gas (e = 0) can come out at -1e-17 u^2; anything more negative stays (and fails the checks)."""
+    return 0.0 if (e < 0.0 and e >= -ROUND_OFF * 0.5 * u * u) else e
+
+
 @njit(cache=True, error_model="numpy")
 def shifts(D, Q, H, S_u, first, lo, hi, dt, leapfrog):
     """D[0] = delta_b, D[1] = a of the real particles lo..hi-1 (columns first + i of D).
@@ -87,9 +97,9 @@ def gathers(C, D, Q, first, nx, lo, hi):
 
 
 @njit(cache=True, error_model="numpy")
-def finish(Q, D, e_half, e, first, lo, hi, dt, leapfrog, uses_energy):
-    """The closing kick e = e_half + dt/2 de (leapfrog) and the opening rates QEO, QEK of particles
-    lo..hi-1, from the gathers (see the module docstring)."""
+def finish(Q, D, e_half, e, u, first, lo, hi, dt, leapfrog, uses_energy):
+    """The closing kick e = e_half + dt/2 de (leapfrog; ``u``: the velocities, for :func:`floor`) and the
+    opening rates QEO, QEK of particles lo..hi-1, from the gathers (see the module docstring)."""
     quarter = 0.25 * dt
     for i in range(lo, hi):
         if not uses_energy:
@@ -102,7 +112,7 @@ def finish(Q, D, e_half, e, first, lo, hi, dt, leapfrog, uses_energy):
         g_b = Q[QEO, i]
         g_a = Q[QEK, i]
         if leapfrog:
-            e[i] = e_half[i] + 0.5 * dt * (Q[QE, i] + delta * s + g_b)
+            e[i] = floor(e_half[i] + 0.5 * dt * (Q[QE, i] + delta * s + g_b), u[i])
             Q[QEO, i] = Q[QE, i] + (delta + quarter * a) * s + g_b + quarter * g_a
         else:
             Q[QEO, i] = Q[QE, i]

@@ -107,15 +107,15 @@ def kick_drift(P, dt, S0, Q0, S1, H, lo, hi):
             de = Q0[QEO, i] + shift * Q0[QEK, i]
             u = S0[SU, i] + (half if P.integrator == LEAPFROG else dt) * Q0[QU, i]
             if P.integrator == LEAPFROG:
-                e_half = S0[SE, i] + half * de
+                e_half = compatible.floor(S0[SE, i] + half * de, u)
                 H[HU, i] = u
                 H[HE, i] = e_half
                 S1[SR, i] = S0[SR, i] + dt * (u + Q0[QX, i])
                 S1[SU, i] = u + half * Q0[QU, i]
-                S1[SE, i] = e_half + half * de
+                S1[SE, i] = compatible.floor(e_half + half * de, u)
             else:
                 S1[SU, i] = u
-                S1[SE, i] = S0[SE, i] + dt * de
+                S1[SE, i] = compatible.floor(S0[SE, i] + dt * de, u)
                 S1[SR, i] = S0[SR, i] + dt * (u + Q0[QX, i])
     elif P.integrator == LEAPFROG:
         for i in range(lo, hi):
@@ -210,7 +210,7 @@ def _finish(P, eos_params, dt, S1, Q1, H, T, lo, hi, tiles, tile_ints, t, C, D, 
     half = 0.5 * dt
     leapfrog = P.integrator == LEAPFROG
     if P.energy == COMPATIBLE:
-        compatible.finish(Q1, D, H[HE], S1[SE], n_left, lo, hi, dt, leapfrog, P.uses_energy)
+        compatible.finish(Q1, D, H[HE], S1[SE], H[HU], n_left, lo, hi, dt, leapfrog, P.uses_energy)
         (tiles[TILE_CLOSE_LEFT, t], tiles[TILE_CLOSE_RIGHT, t], tiles[TILE_POWER_LEFT, t], tiles[TILE_POWER_RIGHT, t],
          tiles[TILE_KICK_LEFT, t], tiles[TILE_KICK_RIGHT, t]) = compatible.powers(
             Q1, C, D, S1[SM], n_left, S1.shape[1], nx, lo, hi, dt, leapfrog)

@@ -70,7 +70,9 @@ and here to sharpen a converging shock)::
     du_i/dt = -sum_j m_j (A_i + A_j + 2 f_i Pi_ij) dK/dr_i,   f_i = r_j / (r_i + r_j)
     de_i/dt = sum_j m_j (A_i (u_i dK/dr_i + u_j dK/dr_j) + Pi_ij (f_i u_i dK/dr_i + f_j u_j dK/dr_j))
 
-which keeps the pair's energy exact (f_i + f_j = 1); the self pair of a
+which keeps the pair's energy exact (f_i + f_j = 1), with the test of
+compression on f_i u_i dK/dr_i + f_j u_j dK/dr_j, so that the heating stays
+positive; the self pair of a
 shell closing on itself is weighted by W(2 r_i) / W(0), so that it acts
 only where the kernel reaches the far side (r_i < h).
 XSPH (Monaghan 1989)::
@@ -270,8 +272,10 @@ def averaged_terms(p, P, v, same, nu, kind, k_i, k_j):
     d, hij, near, dw, cij, rhoij, v = _pair_common(p, v)
     ri, ui, eta = p.ri, p.ui, P.eta
     div = ui * k_i + p.uj * k_j
+    f_i = p.rj / (ri + p.rj)  # the radial viscosity's weight of i (f_j = 1 - f_i)
+    heated = f_i * ui * k_i + (1.0 - f_i) * p.uj * k_j if P.viscosity == RADIAL else div
     visc = 0.0
-    if div > 0.0:  # the pair's mutual density grows: compression
+    if heated > 0.0:  # the pair's mutual density grows (weighted as its viscous heating is): compression
         if same:  # the shell closing on itself: its far side at -r moves at -u
             mu = -abs(hij * 4.0 * ui * ri / (4.0 * ri * ri + eta * eta * hij * hij))
             if P.viscosity == RADIAL:  # only as far as the kernel sees the far side: r < h
@@ -287,7 +291,6 @@ def averaged_terms(p, P, v, same, nu, kind, k_i, k_j):
         v = max(v, P.conductivity * vc)
     f = shape(kind, 1, abs(d) / hij)[0]
     if P.viscosity == RADIAL:  # the viscous force weighted to the outer particle of the pair
-        f_i = p.rj / (ri + p.rj)
         t_u = -p.mj * ((p.ai + p.aj) + 2.0 * f_i * visc) * k_i
         s = p.mj * (p.ai + f_i * visc) * k_i  # t_e = s u_i + c u_j + heat
         c = p.mj * (p.ai + (1.0 - f_i) * visc) * k_j

@@ -55,7 +55,7 @@ from sph1d.sph.fused import end_gaps, spacing_lengths
 from sph1d.sph.ghosts import fill_fields, fill_geometry, fill_ghosts, wall_needed, wall_reach
 from sph1d.sph.layout import (
     ACTIVE, CLEV, COLLAPSE, COLLAPSED_AT, CT0, CT1, CTB, DR, DV, FINEST, FINEST_LEVEL, GROW, HE, HU, LAST_RING,
-    LAST_TICK, MIRROR, NEED_LEFT, NEED_RIGHT, NEXT_TICK, NOT_ORDERED, NX, OK, QE, QPL, QPR, QRHO, QU, QV, QX,
+    RATE_ROWS, LAST_TICK, MIRROR, NEED_LEFT, NEED_RIGHT, NEXT_TICK, NOT_ORDERED, NX, OK, QE, QPL, QPR, QRHO, QU, QV, QX,
     RING, SE, SH, SM, SP, SR, SRHO, SU, SUBSTEP_REPORT, SUBSTEPS, SUSPECT, TOTAL_LEFT, TOTAL_RIGHT, UPDATES,
     WALL_TOO_CLOSE, WORK_LEFT, WORK_RIGHT, XR, Clock, Ends, Scheme,
 )
@@ -76,17 +76,18 @@ class BlockWork(NamedTuple):
     """The arrays of the block steps, allocated once per run (:func:`block_work`)."""
 
     S: np.ndarray  # (8, n): every particle at the end of its last step
-    Q: np.ndarray  # (7, n): its rates there
+    Q: np.ndarray  # (rate rows, n): its rates there
     H: np.ndarray  # (2, n): u and e after its opening kick
     D: np.ndarray  # (2, n): its drift
     C: np.ndarray  # (4, chunks) int: the chunks' ticks and levels (rows CT0, CT1, CTB, CLEV)
     E: np.ndarray  # (8, n): the particles at the present tick
-    QN: np.ndarray  # (7, n): the new rates of the active chunks
+    QN: np.ndarray  # (rate rows, n): the new rates of the active chunks
     X: np.ndarray  # (NX, n + room for ghosts): packed and ghost-extended
     reach: np.ndarray  # (width of X,) int
     levels: np.ndarray  # (chunks,) int: the next levels
     marks: np.ndarray  # (chunks,) int: the active chunks and their rings
     report: np.ndarray  # (SUBSTEP_REPORT,): what a substep reports (slots of sph.layout)
+    pairs: np.ndarray  # (1, 0): no c_ij kept (the compatible energy update is not in the block steps)
 
 
 def block_work(n: int, chunk: int, ghosts: int) -> BlockWork:
@@ -94,10 +95,10 @@ def block_work(n: int, chunk: int, ghosts: int) -> BlockWork:
     nc = (n + chunk - 1) // chunk
     width = n + 2 * ghosts
     return BlockWork(
-        S=np.zeros((8, n)), Q=np.zeros((7, n)), H=np.zeros((2, n)), D=np.zeros((2, n)),
-        C=np.zeros((4, nc), dtype=np.int64), E=np.zeros((8, n)), QN=np.zeros((7, n)), X=np.zeros((NX, width)),
-        reach=np.zeros(width, dtype=np.int64), levels=np.zeros(nc, dtype=np.int64),
-        marks=np.zeros(nc, dtype=np.int64), report=np.zeros(SUBSTEP_REPORT),
+        S=np.zeros((8, n)), Q=np.zeros((len(RATE_ROWS), n)), H=np.zeros((2, n)), D=np.zeros((2, n)),
+        C=np.zeros((4, nc), dtype=np.int64), E=np.zeros((8, n)), QN=np.zeros((len(RATE_ROWS), n)),
+        X=np.zeros((NX, width)), reach=np.zeros(width, dtype=np.int64), levels=np.zeros(nc, dtype=np.int64),
+        marks=np.zeros(nc, dtype=np.int64), report=np.zeros(SUBSTEP_REPORT), pairs=np.zeros((1, 0)),
     )
 
 
@@ -465,7 +466,7 @@ def _chunk_close(W, P, eos_params, p, c, lo, hi, g, n_left, nx, dtick, into):
     S, Q, H, C, E, QN = W.S, W.Q, W.H, W.C, W.E, W.QN
     n = S.shape[1]
     chunk_spans, k_max = _chunk_spans(W, c, lo, hi, g, n, P.chunk, n_left, nx)
-    tile_rates(W.X, QN, chunk_spans, nx, n_left, n_left + n, lo, hi, k_max, P)
+    tile_rates(W.X, QN, W.pairs, chunk_spans, nx, n_left, n_left + n, lo, hi, k_max, P)
     half = 0.5 * ((C[CT1, c] - C[CT0, c]) * dtick)
     work_left = 0.0
     work_right = 0.0
