@@ -178,3 +178,16 @@ def test_compatible_update_names_what_it_cannot_run_with(overrides, named):
     with pytest.raises(ConfigError, match="sph.energy = 'compatible'") as error:
         sph1d.Simulation(config)
     assert named in str(error.value)
+
+
+@pytest.mark.parametrize("problem,overrides,update", [
+    ("sod", (), "compatible"),
+    ("blast", (), "standard"),                      # the block steps of the blast waves
+    ("sod", ("engine.path=plain",), "standard"),
+    ("sod", ("time.integrator=rk2",), "standard"),
+])
+def test_auto_energy_update_is_compatible_where_the_fused_global_steps_run(problem, overrides, update):
+    config = sph1d.load_config(problem, n=60, overrides=["sph.energy=auto", *overrides])
+    simulation = sph1d.Simulation(config)
+    assert simulation.energy_update == update
+    assert sph1d.names.ENERGIES.name(simulation.scheme.record.energy) == update

@@ -65,14 +65,14 @@ def test_paper_resolves_to_the_papers_choices():
     assert config.sph.scheme == "paper"
 
 
-def test_classic_is_the_schema_default_field_by_field():
+def test_best_is_the_schema_default_field_by_field():
     sph, time = SPHSection(), TimeSection()
-    assert sph.scheme == schemes.DEFAULT == "classic"
-    for dotted, value in schemes.VALUES["classic"].items():
+    assert sph.scheme == schemes.DEFAULT == "best"
+    for dotted, value in schemes.VALUES["best"].items():
         section, key = dotted.split(".")
         default = getattr({"sph": sph, "time": time}[section], key)
         assert default == value and type(default) is type(value), dotted
-    assert sph1d.load_config("sod", nu=2) == sph1d.load_config("sod", nu=2, overrides=["sph.scheme=classic"])
+    assert sph1d.load_config("sod", nu=2) == sph1d.load_config("sod", nu=2, overrides=["sph.scheme=best"])
 
 
 def test_no_problem_sets_a_field_of_a_scheme():
@@ -142,7 +142,7 @@ def test_an_unknown_scheme_names_the_field_the_value_and_the_known_ones(tmp_path
 def test_assigning_the_name_changes_only_the_name():
     config = sph1d.load_config("sod")
     config.sph.scheme = "paper"
-    assert _resolved(config) == schemes.VALUES["classic"]
+    assert _resolved(config) == schemes.VALUES["best"]
     assert _resolved(apply_overrides(config, ["sph.scheme=paper"])) == schemes.VALUES["paper"]
 
 

@@ -270,6 +270,9 @@ def _summary(simulation, result, config, files, draw: bool) -> None:
     profiles = comparison.profiles([s.t for s in shown]) if comparison is not None else []
     final, b = result.final, result.balance
     print(f"{config.name}: {config.particles.n} particles, nu = {config.geometry.nu}, t = {final.t:g}")
+    s = config.sph
+    print(f"  scheme       {s.scheme}: {s.formulation}, {s.viscosity} viscosity, conductivity {s.conductivity:g}, "
+          f"{simulation.energy_update} energy update")
     print(f"  steps        {result.steps}")
     print(f"  wall time    {result.wall_time:.2f} s")
     print(f"  mass change  {b.mass_change:.3e}")

@@ -114,6 +114,7 @@ VISCOSITIES = Names("sph.viscosity", {
 ENERGIES = Names("sph.energy", {
     "standard": "de/dt of the pair terms at each rate evaluation",
     "compatible": "the pairs' work with time-centred velocities: total energy to round-off (Owen 2014)",
+    "auto": "compatible where the fused global steps run, standard elsewhere (block steps, the plain path)",
 })
 
 KERNELS = Names("sph.kernel", {
@@ -135,7 +136,7 @@ SMOOTHINGS = Names("sph.smoothing", {
 SCHEMES = Names("sph.scheme", {
     "paper": "Zubov & Lebedev as published, for reproduction",
     "classic": "sph1d's measured choices: Omang's kernels, summation density, leapfrog",
-    "best": "the best measured choices; for now those of classic",
+    "best": "the best measured choices: classic with the radial viscosity and the compatible energy update",
 })
 
 ENGINE_PATHS = Names("engine.path", {

@@ -13,14 +13,17 @@ waves, the block steps of the point explosion), the Courant number, the
 engine.  Problem modules set no field of a scheme (a test checks), so a run
 that names no scheme runs the default scheme exactly.
 
-``DEFAULT`` is ``classic``, sph1d's measured choices before schemes existed,
-so that naming no scheme changes no result.  ``best`` becomes the default
-once its new ingredients (a viscosity variant, conductivity) are measured
-against ``classic`` on the verification problems; until then it holds the
-same values.  Write a value as the field's type (2.0, not 2, for a float).
+``DEFAULT`` is ``best``: ``classic`` (sph1d's measured choices before the
+schemes existed) with the radial viscosity and the compatible energy update
+where the fused global steps run (``auto``), measured against ``classic`` in
+docs/engine.md (section 7): Noh's sphere 2-3 times closer to the exact
+density, total energy to round-off, planar runs within 1 % of classic's
+errors.  The conductivity stays off: it halves the pressure blip of a contact
+and lifts the density at Noh's centre, but smears contacts (Sod's L1 +36 %
+at 0.5).  Write a value as the field's type (2.0, not 2, for a float).
 """
 
-DEFAULT = "classic"
+DEFAULT = "best"
 
 VALUES = {
     # docs/reproduction.md, "What the paper does not state": kernel, h and the smoothing are sph1d's choices
@@ -64,8 +67,8 @@ VALUES = {
         "sph.beta": 2.0,
         "sph.eta": 0.1,
         "sph.axis_factor": 3.0,
-        "sph.viscosity": "paper",
-        "sph.energy": "standard",
+        "sph.viscosity": "radial",        # on the jump of u, weighted to the outer particle
+        "sph.energy": "auto",            # compatible on the fused global steps
         "sph.conductivity": 0.0,
         "time.integrator": "leapfrog",
     },

@@ -31,10 +31,11 @@ from typing import Callable
 
 import numpy as np
 
+from sph1d import names
 from sph1d.config import Config
 from sph1d.engine.integrators import INTEGRATORS
 from sph1d.engine.scheme import SPHScheme
-from sph1d.engine.steppers import StepChecksFailed, StepCollapse, make_stepper
+from sph1d.engine.steppers import StepChecksFailed, StepCollapse, energy_update, make_stepper
 from sph1d.model.initial import initial_state
 from sph1d.model.setup import physical_setup
 from sph1d.problems import check
@@ -168,6 +169,9 @@ class Simulation:
                                 integrator=time_cfg.integrator, courant=time_cfg.courant,
                                 force_factor=time_cfg.force_factor, chunk=time_cfg.block_size)
         self.integrator = INTEGRATORS[time_cfg.integrator]
+        #: the internal energy update this run uses (sph.energy = "auto" resolved)
+        self.energy_update = energy_update(self.scheme, time_cfg.integrator, path=engine.path, stepping=time_cfg.stepping)
+        self.scheme.record = self.scheme.record._replace(energy=names.ENERGIES.code(self.energy_update))
         self.state = initial_state(config, self.eos)
         self.rates = self.scheme.rates(self.state)
         self.stepper = make_stepper(self.scheme, self.integrator, self.state.n, path=engine.path,

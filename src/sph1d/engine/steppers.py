@@ -469,6 +469,15 @@ def thread_count(threads: int, n: int, parallel_from: int) -> int:
     return threads
 
 
+def energy_update(scheme: SPHScheme, integrator_name: str, *, path: str = "auto", stepping: str = "global") -> str:
+    """The update ``sph.energy`` resolves to: ``auto`` is compatible where the fused global steps run it."""
+    chosen = names.ENERGIES.name(scheme.record.energy)
+    if chosen != "auto":
+        return chosen
+    fused_global = stepping == "global" and path != "plain" and not FusedStepper.unsupported(scheme, integrator_name)
+    return "compatible" if fused_global else "standard"
+
+
 def make_stepper(scheme: SPHScheme, integrator, n: int, *, path: str = "auto", stepping: str = "global",
                  threads: int = 0, parallel_from: int = 10_000):
     """The stepper for ``time.stepping``, ``engine.path`` (auto: fused where supported) and ``engine.threads``.

@@ -75,6 +75,19 @@ compression on f_i u_i dK/dr_i + f_j u_j dK/dr_j, so that the heating stays
 positive; the self pair of a
 shell closing on itself is weighted by W(2 r_i) / W(0), so that it acts
 only where the kernel reaches the far side (r_i < h).
+Artificial conductivity (Price 2008), alpha_c = ``conductivity``, with the
+signal speed of the pressure jump, v_c = sqrt(|p_i - p_j| / rho_ij), so that
+it vanishes in a contact at equal pressure and smooths the energy where
+the SPH pressure blips::
+
+    de_i/dt += alpha_c v_c (e_i - e_j) G_ij / rho_ij
+    G_ij = (rbar / r_i)^nu mu_j dW/d|r_i - r_j|     (classical pairs)
+    G_ij = -m_j |dK/dr_i - dK/dr_j| / 2             (averaged kernels)
+
+m_i G_ij is symmetric in i and j (G <= 0), so the heat that leaves one
+particle of a pair enters the other: total energy is unchanged in every
+geometry and formulation.
+
 XSPH (Monaghan 1989)::
 
     dr_i/dt = u_i + eps sum_j (mu_j / rho_ij) (u_j - u_i) W_ij
