@@ -27,9 +27,12 @@ def _run(problem, nu, n, stepping, *overrides):
 
 
 def _both(problem, nu, n, *overrides, chunk=None):
-    """The global and the block run of a configuration (``chunk``: time.block_size, which the global run ignores)."""
+    """The global and the block run of a configuration (``chunk``: time.block_size, which the global run ignores),
+    both with the standard energy update (that of the block steps; ``auto`` is compatible on global steps)."""
     block = (f"time.block_size={chunk}",) if chunk else ()
-    return _run(problem, nu, n, "global", *overrides), _run(problem, nu, n, "block", *overrides, *block)
+    standard = ("sph.energy=standard",)
+    return (_run(problem, nu, n, "global", *standard, *overrides),
+            _run(problem, nu, n, "block", *standard, *overrides, *block))
 
 
 def _l1_difference(a, b):

@@ -52,6 +52,7 @@ def _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph, visc
         f"boundaries.right_velocity={-0.2 if right == 'piston' else 0.0}",
         "eos.p_inf=0.1", "problem.compare=none", "engine.threads=1", "time.block_size=16",
         f"sph.viscosity={viscosity}", f"sph.conductivity={conductivity}",
+        "sph.energy=standard",  # the plain path's (auto would be compatible on the fused steps only)
     ]
 
 

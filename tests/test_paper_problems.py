@@ -29,10 +29,11 @@ def _shock(result, profile, name):
 
 
 @pytest.mark.parametrize("nu,l1_bound,spacings,plateau", [
-    # measured: L1 6.23, shock at 0.2254 (5.1 spacings ahead: the mass missing from the
-    # wall-heating dip at the centre), density behind the shock 45.8 = 0.72 x 64
-    (2, 7.5, 6, (0.65, 0.85)),
-    (1, 0.70, 3, (0.90, 1.0)),     # 0.575, 0.2087, 15.0 = 0.94 x 16
+    # measured with the radial viscosity (the default scheme): L1 2.31, shock at 0.2063 (1.3
+    # spacings ahead), density behind the shock 58.5 = 0.91 x 64 (the paper's viscosity: 6.23,
+    # 0.2254, 45.8 = 0.72 x 64: it heats the cold inflow, docs/engine.md section 7)
+    (2, 2.8, 2, (0.88, 0.95)),
+    (1, 0.23, 1, (0.96, 1.0)),     # 0.185, 0.2015, 15.79 = 0.987 x 16 (paper viscosity: 0.575, 0.2087, 0.94)
     (0, 0.028, 1, (0.98, 1.02)),   # 0.0227, 0.2024, 4.0002
 ])
 def test_noh(nu, l1_bound, spacings, plateau):

@@ -136,7 +136,7 @@ SMOOTHINGS = Names("sph.smoothing", {
 SCHEMES = Names("sph.scheme", {
     "paper": "Zubov & Lebedev as published, for reproduction",
     "classic": "sph1d's measured choices: Omang's kernels, summation density, leapfrog",
-    "best": "the best measured choices: classic with the radial viscosity and the compatible energy update",
+    "best": "the best measured choices: classic with the radial viscosity",
 })
 
 ENGINE_PATHS = Names("engine.path", {

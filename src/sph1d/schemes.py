@@ -14,11 +14,11 @@ engine.  Problem modules set no field of a scheme (a test checks), so a run
 that names no scheme runs the default scheme exactly.
 
 ``DEFAULT`` is ``best``: ``classic`` (sph1d's measured choices before the
-schemes existed) with the radial viscosity and the compatible energy update
-where the fused global steps run (``auto``), measured against ``classic`` in
+schemes existed) with the radial viscosity, measured against ``classic`` in
 docs/engine.md (section 7): Noh's sphere 2-3 times closer to the exact
-density, total energy to round-off, planar runs within 1 % of classic's
-errors.  The conductivity stays off: it halves the pressure blip of a contact
+density, planar runs the same.  The compatible energy update (total energy
+to round-off) is not in it yet: in the cold inflow of Noh's cylinder it can
+take a particle's energy below zero (-1e-9) where the viscosity switches on.  The conductivity stays off: it halves the pressure blip of a contact
 and lifts the density at Noh's centre, but smears contacts (Sod's L1 +36 %
 at 0.5).  Write a value as the field's type (2.0, not 2, for a float).
 """
@@ -68,7 +68,7 @@ VALUES = {
         "sph.eta": 0.1,
         "sph.axis_factor": 3.0,
         "sph.viscosity": "radial",        # on the jump of u, weighted to the outer particle
-        "sph.energy": "auto",            # compatible on the fused global steps
+        "sph.energy": "standard",        # compatible cools cold gas below zero at times (docs/engine.md, 7)
         "sph.conductivity": 0.0,
         "time.integrator": "leapfrog",
     },
