@@ -27,7 +27,7 @@ from numba import njit, uint64
 
 from sph1d.sph.gather import COMPATIBLE, density_row, ghost_power, rates_row
 from sph1d.sph.kernels import CUBIC
-from sph1d.sph.layout import QE, QKL, QKR, QPL, QPR, QRHO, QS, QU, QV, QX, XC, XH, XM, XMU, XR
+from sph1d.sph.layout import QE, QKL, QKR, QPL, QPR, QRHO, QU, QV, QX, XC, XH, XM, XMU, XR
 from sph1d.sph.averaged import shell_kernel
 from sph1d.sph.physics import (
     OMANG, averaged_density_term, averaged_terms, classical_density_term, classical_terms, load_pair, near_axis,
@@ -39,14 +39,12 @@ SPAN_OFFSETS = 16  # offsets whose spans a tile keeps from the density to the ra
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _classical_offset(X, Q, C, first, lo, hi, k, P, nu, xsph_on, keep):
+def _classical_offset(X, Q, first, lo, hi, k, P, nu, xsph_on):
     """Add the classical terms of the neighbours i + k to the rows of the real particles i = lo..hi-1.
 
-    ``nu``, ``xsph_on`` and ``keep`` are literals at the call: the compiler drops the
-    divisions by r^nu = 1 of the planar case and the unused XSPH terms; ``keep``: the
-    compatible energy update's s_i into Q[QS] and c_ij into C[K + k] (sph.compatible).
+    ``nu`` and ``xsph_on`` are literals at the call: the compiler drops the
+    divisions by r^nu = 1 of the planar case and the unused XSPH terms.
     """
-    half = (C.shape[0] - 1) // 2
     kind = P.kernel
     i0 = uint64(lo)
     j0 = uint64(lo + k)
@@ -62,18 +60,14 @@ def _classical_offset(X, Q, C, first, lo, hi, k, P, nu, xsph_on, keep):
         if xsph_on:
             Q[QX, o] += t_x if near else 0.0
         Q[QV, o] = v
-        if keep:
-            Q[QS, o] += s if near else 0.0
-            C[half + k, o] = c if near else 0.0
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _averaged_offset(X, Q, C, first, lo, hi, k, P, same, xsph_on, keep):
+def _averaged_offset(X, Q, first, lo, hi, k, P, same, xsph_on):
     """Like :func:`_classical_offset` for the sphere's averaged-kernel pairs (cubic spline, inlined).
 
     ``same`` (a literal): k = 0, the self pair of each shell.
     """
-    half = (C.shape[0] - 1) // 2
     i0 = uint64(lo)
     j0 = uint64(lo + k)
     o0 = uint64(lo - first)
@@ -90,9 +84,6 @@ def _averaged_offset(X, Q, C, first, lo, hi, k, P, same, xsph_on, keep):
         if xsph_on and not same:
             Q[QX, o] += t_x if near else 0.0
         Q[QV, o] = v
-        if keep:
-            Q[QS, o] += s if near else 0.0
-            C[half + k, o] = c if near else 0.0
 
 
 @njit(cache=True, error_model="numpy")
@@ -104,12 +95,11 @@ def _clear_rates(X, Q, first, a, b, P):
         Q[QU, o] = 0.0
         Q[QE, o] = 0.0
         Q[QX, o] = 0.0
-        Q[QS, o] = 0.0
         Q[QV, o] = sound_signal(P, X[XC, i])
 
 
 @njit(cache=True, error_model="numpy")
-def _classical_tile(X, Q, C, spans, first, a, b, k_max, P):
+def _classical_tile(X, Q, spans, first, a, b, k_max, P):
     """Classical rates of the real particles a..b-1 (indices of X), offset-major.
 
     Writes Q[QRHO..QV, i - first]; every row gets the terms of its
@@ -124,23 +114,18 @@ def _classical_tile(X, Q, C, spans, first, a, b, k_max, P):
         if k == 0 or hi <= lo:
             continue
         # literal flags: the compiler drops the divisions by r^nu = 1 and the unused XSPH terms
-        # (the compatible update sums the XSPH terms always: times xsph = 0 they give the same zeros)
-        if P.energy == COMPATIBLE and P.nu == 0:
-            _classical_offset(X, Q, C, first, lo, hi, k, P, 0, True, True)
-        elif P.energy == COMPATIBLE:
-            _classical_offset(X, Q, C, first, lo, hi, k, P, P.nu, True, True)
-        elif P.nu == 0 and xsph_on:
-            _classical_offset(X, Q, C, first, lo, hi, k, P, 0, True, False)
+        if P.nu == 0 and xsph_on:
+            _classical_offset(X, Q, first, lo, hi, k, P, 0, True)
         elif P.nu == 0:
-            _classical_offset(X, Q, C, first, lo, hi, k, P, 0, False, False)
+            _classical_offset(X, Q, first, lo, hi, k, P, 0, False)
         elif xsph_on:
-            _classical_offset(X, Q, C, first, lo, hi, k, P, P.nu, True, False)
+            _classical_offset(X, Q, first, lo, hi, k, P, P.nu, True)
         else:
-            _classical_offset(X, Q, C, first, lo, hi, k, P, P.nu, False, False)
+            _classical_offset(X, Q, first, lo, hi, k, P, P.nu, False)
 
 
 @njit(cache=True, error_model="numpy")
-def _averaged_tile(X, Q, C, spans, first, a, b, k_max, P):
+def _averaged_tile(X, Q, spans, first, a, b, k_max, P):
     """Rates of the real particles a..b-1 with the sphere's averaged kernel (cubic), offset-major."""
     _clear_rates(X, Q, first, a, b, P)
     xsph_on = P.xsph != 0.0
@@ -149,17 +134,12 @@ def _averaged_tile(X, Q, C, spans, first, a, b, k_max, P):
         hi = spans[1, k + k_max]
         if hi <= lo:
             continue
-        keep = P.energy == COMPATIBLE
-        if k == 0 and keep:  # (literal flags, as in _classical_tile)
-            _averaged_offset(X, Q, C, first, lo, hi, k, P, True, False, True)
-        elif k == 0:
-            _averaged_offset(X, Q, C, first, lo, hi, k, P, True, False, False)
-        elif keep:
-            _averaged_offset(X, Q, C, first, lo, hi, k, P, False, True, True)
+        if k == 0:  # (literal flags, as in _classical_tile)
+            _averaged_offset(X, Q, first, lo, hi, k, P, True, False)
         elif xsph_on:
-            _averaged_offset(X, Q, C, first, lo, hi, k, P, False, True, False)
+            _averaged_offset(X, Q, first, lo, hi, k, P, False, True)
         else:
-            _averaged_offset(X, Q, C, first, lo, hi, k, P, False, False, False)
+            _averaged_offset(X, Q, first, lo, hi, k, P, False, False)
 
 
 @njit(cache=True, error_model="numpy")
@@ -199,14 +179,16 @@ def _averaged_density_tile(X, rho, spans, first, a, b, k_max):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _averaged_vector(P):
-    """The sphere's averaged-kernel pairs of the Omang formulation, cubic spline: vectorised."""
-    return P.vector and P.nu == 2 and P.kernel == CUBIC and P.formulation == OMANG
+    """The sphere's averaged-kernel pairs of the Omang formulation, cubic spline: vectorised (not with
+    the compatible energy update: its variants of these loops doubled the compile time)."""
+    return P.vector and P.nu == 2 and P.kernel == CUBIC and P.formulation == OMANG and P.energy != COMPATIBLE
 
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _classical_vector(P):
-    """Classical pairs (the paper's formulation, every planar pair): vectorised."""
-    return P.vector and not (P.nu > 0 and P.formulation == OMANG)
+    """Classical pairs (the paper's formulation, every planar pair): vectorised (not with the compatible
+    energy update)."""
+    return P.vector and not (P.nu > 0 and P.formulation == OMANG) and P.energy != COMPATIBLE
 
 
 @njit(cache=True, error_model="numpy")
@@ -241,9 +223,9 @@ def tile_rates(X, Q, C, spans, nx, first, last, a, b, k_max, P):
     if P.energy == COMPATIBLE:
         C[:, a:b] = 0.0
     if classical:
-        _classical_tile(X, Q, C, spans, first, first + a, first + b, k_max, P)
+        _classical_tile(X, Q, spans, first, first + a, first + b, k_max, P)
     elif averaged:
-        _averaged_tile(X, Q, C, spans, first, first + a, first + b, k_max, P)
+        _averaged_tile(X, Q, spans, first, first + a, first + b, k_max, P)
     if (P.nu > 0 or not classical) and not averaged:
         for i in range(first + a, first + b):
             axis_i = near_axis(P, X[XR, i], X[XH, i])
