@@ -147,6 +147,7 @@ def test_compatible_update_conserves_total_energy_to_round_off(problem, nu, n, o
     assert abs(_imbalance(problem, nu, n, *overrides)) < 1e-12
 
 
+@pytest.mark.slow  # compiles the threaded fused step for this test alone (55 s)
 def test_compatible_update_conserves_energy_on_two_threads():
     assert abs(_imbalance("noh", 2, 400, "engine.threads=2", "time.t_end=0.2")) < 1e-12
 
