@@ -1,5 +1,5 @@
 """What each ingredient beyond the paper costs per step: the radial viscosity, the conductivity, the
-compatible energy update, and the named schemes, on the fused global steps.
+compatible energy update (each on top of the classic scheme), and the best scheme, on the fused global steps.
 
     python benchmarks/bench_ingredients.py [--n 4000] [--repeat 3]
 
@@ -19,11 +19,11 @@ import time
 
 import sph1d
 
-INGREDIENTS = {
-    "classic": [],
-    "radial viscosity": ["sph.viscosity=radial"],
-    "conductivity 1": ["sph.conductivity=1.0"],
-    "compatible energy": ["sph.energy=compatible"],
+INGREDIENTS = {  # each on top of the classic scheme
+    "classic": ["sph.scheme=classic"],
+    "radial viscosity": ["sph.scheme=classic", "sph.viscosity=radial"],
+    "conductivity 1": ["sph.scheme=classic", "sph.conductivity=1.0"],
+    "compatible energy": ["sph.scheme=classic", "sph.energy=compatible"],
     "scheme best": ["sph.scheme=best"],
 }
 CASES = {  # problem, nu, end time for about 200 steps at N = 4000 (scaled by 4000 / N)
