@@ -112,7 +112,7 @@ def test_conductivity_moves_heat_from_hot_to_cold_and_conserves_it(nu, formulati
     assert np.all(heat[state.r < 0.3] == 0.0) and np.all(heat[state.r > 0.7] == 0.0)  # nothing far from it
 
 
-def test_conductivity_removes_most_of_the_pressure_blip_of_a_planar_contact():
+def test_conductivity_reduces_the_pressure_blip_of_a_planar_contact():
     """Sod, N = 400: the pressure wiggle at the contact (exact: none), with and without conduction."""
     def blip(*overrides):
         result = sph1d.run(sph1d.load_config("sod", n=400, overrides=list(overrides)))
@@ -121,7 +121,7 @@ def test_conductivity_removes_most_of_the_pressure_blip_of_a_planar_contact():
         return np.max(np.abs(s.p[plateau] - 0.30313)) / 0.30313
     without, with_conduction = blip(), blip("sph.conductivity=1.0")
     assert without > 0.05  # measured 0.13
-    assert with_conduction < 0.6 * without  # measured 0.070: the start-up spike of one particle stays (docs/engine.md)
+    assert with_conduction < 0.6 * without  # measured 0.070: a spike of one particle stays (goal 1 %: not reached)
 
 
 # -- the compatible energy update ----------------------------------------------------------
