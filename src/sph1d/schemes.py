@@ -57,19 +57,11 @@ VALUES = {
         "sph.conductivity": 0.0,
         "time.integrator": "leapfrog",
     },
-    "best": {
-        "sph.formulation": "omang",
-        "sph.kernel": "cubic",
-        "sph.density": "summation",
-        "sph.h_factor": 2.0,
-        "sph.smoothing": "spacing",
-        "sph.alpha": 1.0,
-        "sph.beta": 2.0,
-        "sph.eta": 0.1,
-        "sph.axis_factor": 3.0,
-        "sph.viscosity": "radial",        # on the jump of u, weighted to the outer particle
-        "sph.energy": "standard",        # compatible cools cold gas below zero at times (docs/engine.md, 7)
-        "sph.conductivity": 0.0,
-        "time.integrator": "leapfrog",
-    },
+}
+
+# best: classic and what the measurements of docs/engine.md (section 7) changed
+VALUES["best"] = {
+    **VALUES["classic"],
+    "sph.viscosity": "radial",  # on the jump of u, weighted to the outer particle
+    # sph.energy stays standard: the compatible update can take cold gas below zero (docs/engine.md, 7)
 }

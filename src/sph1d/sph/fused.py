@@ -201,19 +201,23 @@ def first_minimum(x, lo, hi):
 
 
 @njit(cache=True, error_model="numpy")
-def _finish(P, eos_params, dt, S1, Q1, H, T, lo, hi, tiles, tile_ints, t, C, D, n_left, nx):
-    """Closing kick and EOS (leapfrog), the time-step limits and the checks of particles lo..hi-1 (tile t).
+def _finish(P, eos_params, dt, S1, Q1, W, t, n_left, nx):
+    """Closing kick and EOS (leapfrog), the time-step limits and the checks of the particles of tile t.
 
     The compatible energy update: its closing kick and next opening rates (sph.compatible) and the
-    ghosts' powers of the tile (``C``, ``D``: the c_ij and the shifts, columns n_left + i of X's nx).
+    ghosts' powers of the tile (W.C, W.D: the c_ij and the shifts, columns n_left + i of X's nx).
     """
+    H, T, tiles, tile_ints, C, D = W.H, W.T, W.tiles, W.tile_ints, W.C, W.D
+    n = S1.shape[1]
+    lo = t * TILE
+    hi = min(n, (t + 1) * TILE)
     half = 0.5 * dt
     leapfrog = P.integrator == LEAPFROG
     if P.energy == COMPATIBLE:
         compatible.finish(Q1, D, H[HE], S1[SE], H[HU], n_left, lo, hi, dt, leapfrog, P.uses_energy)
         (tiles[TILE_CLOSE_LEFT, t], tiles[TILE_CLOSE_RIGHT, t], tiles[TILE_POWER_LEFT, t], tiles[TILE_POWER_RIGHT, t],
          tiles[TILE_KICK_LEFT, t], tiles[TILE_KICK_RIGHT, t]) = compatible.powers(
-            Q1, C, D, S1[SM], n_left, S1.shape[1], nx, lo, hi, dt, leapfrog)
+            Q1, C, D, S1[SM], n_left, n, nx, lo, hi, dt, leapfrog)
     if leapfrog:
         for i in range(lo, hi):
             S1[SU, i] = H[HU, i] + half * Q1[QU, i]
@@ -227,7 +231,6 @@ def _finish(P, eos_params, dt, S1, Q1, H, T, lo, hi, tiles, tile_ints, t, C, D, 
     flags = 0
     for i in range(lo, hi):
         flags |= checks(P, S1[SR, i], S1[SU, i], S1[SRHO, i], S1[SE, i], S1[SP, i])
-    n = S1.shape[1]
     for i in range(lo, min(hi, n - 1)):
         flags |= NOT_ORDERED if not (S1[SR, i + 1] - S1[SR, i] > 0.0) else 0
     tile_ints[FLAGS, t] = flags
@@ -247,7 +250,7 @@ def _fused_step(S0, Q0, S1, Q1, work, scheme, ends_now, eos_params, dt):
     P = Scheme(*scheme)
     ends = Ends(*ends_now)
     W = FusedWork(*work)  # named fields in locals: prange bodies must not write through W (sph.layout)
-    H, T, X, reach, spans_kept = W.H, W.T, W.X, W.reach, W.spans
+    H, X, reach, spans_kept = W.H, W.X, W.reach, W.spans
     tiles, tile_ints, report = W.tiles, W.tile_ints, W.report
     C, D = W.C, W.D
     n = S0.shape[1]
@@ -341,7 +344,7 @@ def _fused_step(S0, Q0, S1, Q1, work, scheme, ends_now, eos_params, dt):
             compatible.gathers(C, D, Q1, n_left, nx, t * TILE, min(n, (t + 1) * TILE))
     # 5. closing kick, EOS, time step, checks
     for t in prange(nt):
-        _finish(P, eos_params, dt, S1, Q1, H, T, t * TILE, min(n, (t + 1) * TILE), tiles, tile_ints, t, C, D, n_left, nx)
+        _finish(P, eos_params, dt, S1, Q1, W, t, n_left, nx)
     for row in range(3):
         best = np.inf
         at = 0
