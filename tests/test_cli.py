@@ -13,7 +13,7 @@ from sph1d.io import read_run
 
 def _header(path):
     with open(path) as fh:
-        return next(csv.reader(fh))
+        return next(csv.reader(line for line in fh if not line.startswith("#")))
 
 
 def test_run_writes_the_three_files(tmp_path, capsys):
@@ -72,8 +72,9 @@ def test_exact_table(tmp_path, capsys):
     target = tmp_path / "exact.csv"
     assert main(["exact", "sod", "--t", "0.2", "-n", "50", "-o", str(target)]) == 0
     assert _header(target) == ["r", "rho", "u", "p", "e"]
-    err = capsys.readouterr().err
-    assert "contact" in err and "p_star" in err
+    out = capsys.readouterr().out  # the wave positions, also in the file's comment lines
+    assert "contact" in out and "p_star" in out
+    assert "contact" in target.read_text().split("r,rho,u,p,e")[0]
 
 
 def test_reference_table(tmp_path, capsys):
@@ -81,4 +82,4 @@ def test_reference_table(tmp_path, capsys):
     assert main(["reference", "sod", "--nu", "2", "-n", "200", "-o", str(target)]) == 0
     assert _header(target) == ["r", "rho", "u", "p", "e"]
     with open(target) as fh:
-        assert len(list(csv.reader(fh))) == 201
+        assert len(list(csv.reader(line for line in fh if not line.startswith("#")))) == 201

@@ -35,7 +35,7 @@ def test_converge_command_writes_the_table(tmp_path, capsys):
     assert main(["converge", "sod", "--n0", "100", "--levels", "4", "-o", str(tmp_path)]) == 0
     with open(tmp_path / "convergence.csv") as fh:
         rows = list(csv.reader(fh))
-    assert rows[0] == ["n", "l1_rho", "order"]
+    assert rows[0][:3] == ["n", "l1_rho", "order"]
     assert [int(r[0]) for r in rows[1:]] == [100, 200, 400, 800]
     assert rows[-1][2] == ""
     orders = np.array([float(r[2]) for r in rows[1:-1]])

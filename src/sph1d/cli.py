@@ -7,6 +7,8 @@
     sph1d converge PROBLEM [...]        L1(rho) and practical orders over resolutions
     sph1d paper [-o DIR]                every figure and table of the paper, and a report
     sph1d reference PROBLEM [...]       the grid reference solution as a table
+    sph1d info FILE.h5                  what a run's file holds: problem, config, snapshots, status, balance
+    sph1d plot FILE.h5 [...]            draw a run's file against its solution (or animate its snapshots)
 
 Exit codes: 0 success, 2 bad input, 3 a run that went bad, 4 a file that
 could not be written (or read), 128 + the signal's number for a run stopped by
@@ -19,6 +21,7 @@ import argparse
 import logging
 import signal
 import sys
+import time
 from pathlib import Path
 
 from sph1d.jit_cache import nothing_compiled
@@ -45,6 +48,18 @@ def _integer(text: str) -> int:
         raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
 
 
+def _times(text: str) -> list[float]:
+    try:
+        return [float(part) for part in text.split(",") if part.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a comma-separated list of times, e.g. 0.1,0.2") from None
+
+
+def _source_arg(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("source", metavar="PROBLEM_OR_TOML",
+                        help="a built-in problem (sph1d list) or a TOML file (start from sph1d show-config custom)")
+
+
 def _config_args(parser: argparse.ArgumentParser, n_help: str) -> None:
     parser.add_argument("-n", type=_integer, help=n_help)
     parser.add_argument("--nu", type=_nu, help="geometry: 0 planar, 1 cylindrical, 2 spherical")
@@ -53,21 +68,59 @@ def _config_args(parser: argparse.ArgumentParser, n_help: str) -> None:
                         help="override a config value (repeatable), e.g. --set sph.alpha=1.5")
 
 
+EXAMPLES = {
+    "": """examples:
+  sph1d run sod --nu 2                 the spherical Riemann problem against its reference
+  sph1d info out/sod_spherical.h5      what the run's file holds
+  sph1d plot out/sod_spherical.h5 --animate sod.gif
+  sph1d <command> -h                   the options and examples of a command""",
+    "list": "examples:\n  sph1d list\n  sph1d list --schemes",
+    "show-config": """examples:
+  sph1d show-config sod --nu 2 > sod.toml     a file to edit, then: sph1d run sod.toml
+  sph1d show-config noh --set sph.scheme=paper
+  sph1d show-config my_problem.toml -n 4000""",
+    "run": """examples:
+  sph1d run sod                             writes out/sod.h5, .csv, .png
+  sph1d run sod --nu 2 -n 600 --outputs 0.1,0.3
+  sph1d run blast --set sph.xsph=0 --threads 2
+  sph1d run my_problem.toml -o results -q""",
+    "exact": """examples:
+  sph1d exact sod --t-end 0.2 -o exact.csv   the table, and the wave positions on stdout
+  sph1d exact sedov -n 200                   at the problem's end time""",
+    "converge": """examples:
+  sph1d converge sod --n0 100 --levels 4
+  sph1d converge blast --grid-schemes         the paper's study, with the grid schemes""",
+    "paper": "examples:\n  sph1d paper --scale 0.1 -o quick     a quick look\n  sph1d paper -o paper",
+    "reference": """examples:
+  sph1d reference sod --nu 2 -n 4000 -o ref.csv
+  sph1d reference blast --scheme ppm > ppm.csv""",
+    "info": "examples:\n  sph1d info out/sod.h5\n  sph1d info out/sod.h5 --config > again.toml   (then: sph1d run again.toml)",
+    "plot": """examples:
+  sph1d plot out/sod.h5                        every output time, to out/sod.plot.png
+  sph1d plot out/sod.h5 --time 0.1 -o early.png
+  sph1d plot out/sod.h5 --animate sod.gif      every snapshot (.gif, or .mp4 with ffmpeg)""",
+}
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="sph1d", description="1D planar, cylindrical and spherical gas dynamics by SPH")
-    parser.add_argument("--version", action="version", version=f"sph1d {__version__}")
+    parser = argparse.ArgumentParser(prog="sph1d", description="1D planar, cylindrical and spherical gas dynamics by SPH",
+                                     epilog=EXAMPLES[""], formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("-V", "--version", action="version", version=f"sph1d {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
     listing = sub.add_parser("list", help="list the built-in problems")
     listing.add_argument("--schemes", action="store_true", help="list the named schemes (sph.scheme) and their values instead")
 
     show = sub.add_parser("show-config", help="print the annotated configuration of a problem or a TOML file, resolved")
-    show.add_argument("source", metavar="PROBLEM_OR_TOML")
+    _source_arg(show)
     _config_args(show, "number of particles")
 
     run = sub.add_parser("run", help="run a problem or a TOML file")
-    run.add_argument("source", metavar="PROBLEM_OR_TOML")
+    _source_arg(run)
     _config_args(run, "number of particles")
+    run.add_argument("--outputs", type=_times, metavar="T1,T2,...", help="output times (time.outputs), e.g. 0.1,0.2")
+    run.add_argument("--threads", type=_integer, metavar="K", help="threads (engine.threads; 0: all cores from "
+                     "engine.parallel_from particles)")
     run.add_argument("-o", "--outdir", default="out", help="output directory (default: out)")
     run.add_argument("--no-plot", action="store_true", help="do not draw the PNG figure")
     run.add_argument("--overwrite", action="store_true",
@@ -75,15 +128,15 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("-q", "--quiet", action="store_true", help="no progress bar, summary only")
 
     exact = sub.add_parser("exact", help="write the exact solution of a problem as a table r,rho,u,p,e")
-    exact.add_argument("problem")
-    exact.add_argument("--t", type=float, required=True, help="time")
+    exact.add_argument("problem", help="a built-in problem with an exact solution (sod, sedov, noh, guderley, ...)")
+    exact.add_argument("--t-end", "--t", dest="t", type=float, metavar="T", help="time (default: the problem's end time)")
     exact.add_argument("--nu", type=_nu, help="geometry")
     exact.add_argument("--set", action="append", default=[], metavar="SECTION.KEY=VALUE", help="config override")
     exact.add_argument("-n", "--points", type=_integer, default=1000, help="number of points (default 1000)")
     exact.add_argument("-o", "--output", help="CSV file (default: stdout)")
 
     conv = sub.add_parser("converge", help="a convergence study: L1(rho) and practical orders at N0 * 2^(k-1)")
-    conv.add_argument("problem", metavar="PROBLEM_OR_TOML")
+    conv.add_argument("problem", metavar="PROBLEM_OR_TOML", help="a built-in problem or a TOML file")
     conv.add_argument("--levels", type=_integer, help="number of resolutions K (default: the problem's, else 4)")
     conv.add_argument("--n0", type=_integer, help="coarsest number of particles (default: the problem's)")
     conv.add_argument("--against", choices=("auto", "exact", "reference"), default="auto",
@@ -100,10 +153,24 @@ def build_parser() -> argparse.ArgumentParser:
     paper.add_argument("--scale", type=float, default=1.0, help="multiply every particle count (e.g. 0.1 for a quick look)")
 
     ref = sub.add_parser("reference", help="write the grid reference solution of a problem as a table r,rho,u,p,e")
-    ref.add_argument("problem")
+    ref.add_argument("problem", metavar="PROBLEM_OR_TOML", help="a built-in problem or a TOML file")
     _config_args(ref, "number of cells (default: problem.reference_cells)")
     ref.add_argument("--scheme", default="lagrange2", help="godunov, muscl, ppm, lagrange1 or lagrange2 (default lagrange2)")
-    ref.add_argument("-o", "--output", help="CSV file (default: stdout)")
+    ref.add_argument("-o", "--output", help="CSV file (default: stdout, its header comment included)")
+
+    info = sub.add_parser("info", help="describe a run's file: problem, configuration, snapshots, status, balance")
+    info.add_argument("file", metavar="FILE.h5", help="a run's HDF5 file (sph1d run writes OUTDIR/<name>.h5)")
+    info.add_argument("--config", action="store_true", help="print the run's whole configuration as TOML instead")
+
+    plot = sub.add_parser("plot", help="draw a run's file against its exact or reference solution")
+    plot.add_argument("file", metavar="FILE.h5", help="a run's HDF5 file (sph1d run writes OUTDIR/<name>.h5)")
+    plot.add_argument("--time", type=float, action="append", metavar="T",
+                      help="draw the snapshot nearest to T (repeatable; default: every output time)")
+    plot.add_argument("-o", "--output", metavar="PNG", help="figure file (default: FILE.plot.png beside FILE.h5)")
+    plot.add_argument("--animate", metavar="OUT.gif|mp4", help="write an animation of every snapshot instead")
+    plot.add_argument("--no-reference", action="store_true", help="draw the particles alone")
+    for name, command in sub.choices.items():
+        command.epilog, command.formatter_class = EXAMPLES.get(name), argparse.RawDescriptionHelpFormatter
     return parser
 
 
@@ -111,7 +178,8 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``sph1d`` command."""
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s: %(message)s")
-    if args.command in COMPILING and nothing_compiled():
+    args.cold = args.command in COMPILING and nothing_compiled()
+    if args.cold:
         print("sph1d: first run of this version: compiling the SPH loops (once, about a minute) ...",
               file=sys.stderr, flush=True)
     previous = signal.signal(signal.SIGTERM, _terminate) if _main_thread() else None
@@ -194,11 +262,18 @@ def cmd_show_config(args) -> int:
 
 def cmd_run(args) -> int:
     from sph1d.io import RunFiles
+    from sph1d.progress import CompileWatch
+    from sph1d.stored import refuse_run_file
 
-    config = load_config(args.source, nu=args.nu, n=args.n, t_end=args.t_end, overrides=args.set)
+    started = time.perf_counter()
+    refuse_run_file(args.source, restart=hasattr(args, "restart"))
+    extra = ([f"time.outputs=[{','.join(map(repr, args.outputs))}]"] if args.outputs is not None else []) + \
+            ([f"engine.threads={args.threads}"] if args.threads is not None else [])
+    config = load_config(args.source, nu=args.nu, n=args.n, t_end=args.t_end, overrides=extra + args.set)
     files = RunFiles(args.outdir, config.name, overwrite=args.overwrite)  # checked before anything compiles
     try:
-        code, message = _run_into(files, config, args)
+        with CompileWatch(notice=not args.cold) as watch:
+            code, message = _run_into(files, config, args, watch, started)
     finally:
         placed = files.finish()
     if placed:
@@ -208,15 +283,18 @@ def cmd_run(args) -> int:
     return code
 
 
-def _run_into(files, config, args) -> tuple[int, str]:
+def _run_into(files, config, args, watch, started: float) -> tuple[int, str]:
     """Run ``config``, writing its snapshots, CSV and figure under the partial names of ``files``;
     -> (exit code, message for stderr)."""
     from sph1d.engine.simulation import RunInterrupted, Simulation, SimulationError
     from sph1d.io import OutputError, SnapshotWriter, write_particles_csv
+    from sph1d.progress import RunBar
 
     simulation = Simulation(config)
     writer = SnapshotWriter(files.h5, config)
-    progress = _Progress(config, quiet=args.quiet)
+    progress = RunBar(config.time.t_start, config.time.t_end, quiet=args.quiet, watch=watch)
+    compiled_before = watch.seconds
+    setting_up = time.perf_counter() - started - compiled_before  # reading, checking, loading compiled code
     try:
         result = simulation.run(on_snapshot=writer.write, on_step=progress.step)
     except RunInterrupted as err:
@@ -247,7 +325,8 @@ def _run_into(files, config, args) -> tuple[int, str]:
         except OutputError:
             pass
         return EXIT_OUTPUT_FAILED, f"{err}; the snapshots written before are kept"
-    progress.close()
+    progress.close(result.steps)
+    stepping = result.wall_time - (watch.seconds - compiled_before)  # the SPH steps, their compile left out
     final = result.final
     try:
         write_particles_csv(files.partial[".csv"], final)
@@ -256,42 +335,61 @@ def _run_into(files, config, args) -> tuple[int, str]:
         writer.close(f"failed: could not write the CSV: {err.strerror or err}")
         return EXIT_OUTPUT_FAILED, f"could not write {files.final['.csv']}: {err.strerror or err}"
     writer.close("complete")
-    try:
-        _summary(simulation, result, config, files, draw=not args.no_plot)
-    except OSError as err:
-        return EXIT_OUTPUT_FAILED, f"could not write {files.final['.png']}: {err.strerror or err}"
+    failed = _summary(simulation, result, config, files, draw=not args.no_plot, quiet=args.quiet,
+                      clock=(started, setting_up, stepping, watch))
+    if failed is not None:
+        return EXIT_OUTPUT_FAILED, f"could not write {files.final['.png']}: {failed.strerror or failed}"
     return 0, ""
 
 
-def _summary(simulation, result, config, files, draw: bool) -> None:
-    """Print the run's summary and its errors against the exact or reference solution; draw the figure."""
+def _summary(simulation, result, config, files, draw: bool, quiet: bool, clock) -> OSError | None:
+    """Compare with the exact or reference solution, draw the figure, print the run's summary;
+    returns the error of a figure that could not be written."""
+    from sph1d.progress import TimeBar
+
+    started, setting_up, stepping, watch = clock
     comparison = simulation.comparison()
     shown = result.snapshots[1:]  # every output time, as the paper draws several times on one plot
-    profiles = comparison.profiles([s.t for s in shown]) if comparison is not None else []
+    compiled, t0 = watch.seconds, time.perf_counter()
+    profiles, solving = [], ""
+    if comparison is not None and comparison.kind == "reference":
+        bar = TimeBar(config.time.t_start, max(s.t for s in shown), comparison.label, quiet=quiet)
+        profiles = comparison.profiles([s.t for s in shown], on_step=bar)
+        bar.close()
+        solving = "reference solution" + ("" if bar.steps else " (from the cache)")
+    elif comparison is not None:
+        profiles = comparison.profiles([s.t for s in shown])
+        solving = "exact solution"
+    errors = [simulation.compare(state, profile)[2] for state, profile in zip(shown, profiles)]
+    comparing = time.perf_counter() - t0 - (watch.seconds - compiled)
+    failed = None
+    if draw:
+        from sph1d.stored import run_figure
+
+        try:
+            run_figure(config, shown, profiles, comparison.label if comparison else "").savefig(files.partial[".png"])
+        except OSError as err:
+            failed = err
+    total = time.perf_counter() - started
     final, b = result.final, result.balance
     print(f"{config.name}: {config.particles.n} particles, nu = {config.geometry.nu}, t = {final.t:g}")
     s = config.sph
     print(f"  scheme       {s.scheme}: {s.formulation}, {s.viscosity} viscosity, conductivity {s.conductivity:g}, "
           f"{simulation.energy_update} energy update")
     print(f"  steps        {result.steps}")
-    print(f"  wall time    {result.wall_time:.2f} s")
+    parts = [f"compiling {watch.seconds:.1f} s"] if watch.seconds >= 0.05 else []
+    parts += [f"{solving} {comparing:.1f} s"] if solving else []
+    parts.append(f"set-up {setting_up:.1f} s")
+    parts.append(f"files{' and figure' if draw else ''} {total - setting_up - stepping - watch.seconds - comparing:.1f} s")
+    print(f"  wall time    {stepping:.2f} s of SPH steps; {total:.2f} s in all ({', '.join(parts)})")
     print(f"  mass change  {b.mass_change:.3e}")
     if result.energy_uses:
         work = f" (boundary work {b.work:.6g})" if b.work else ""
         print(f"  energy       {b.energy_imbalance:+.3e} relative imbalance{work}")
-    for state, profile in zip(shown, profiles):
-        error = simulation.compare(state, profile)[2]
+    for state, error in zip(shown, errors):
         at = f" at t = {state.t:g}" if len(shown) > 1 else ""
         print(f"  L1(rho)      {error:.4e} against the {comparison.label}{at}")
-    if draw:
-        from sph1d.plotting import profile_figure
-
-        several = len(shown) > 1
-        states = [(s, f"SPH, N = {config.particles.n}" + (f", t = {s.t:g}" if several else "")) for s in shown]
-        references = [(p, comparison.label) for p in profiles]
-        fig = profile_figure(states, references, title=f"{config.name}, t = {final.t:g}" if not several else config.name,
-                             xlabel="x" if config.geometry.nu == 0 else "r")
-        fig.savefig(files.partial[".png"])
+    return failed
 
 
 def cmd_exact(args) -> int:
@@ -301,6 +399,7 @@ def cmd_exact(args) -> int:
     from sph1d.model.initial import initial_state
     from sph1d.model.setup import build_eos
     from sph1d.problems import get_problem
+    from sph1d.stored import finite_points
 
     config = load_config(args.problem, nu=args.nu, overrides=args.set)
     solver = get_problem(config.problem.name).exact_solution(config, initial_state(config, build_eos(config)))
@@ -309,13 +408,16 @@ def cmd_exact(args) -> int:
     if args.points < 2:
         raise ConfigError(f"-n {args.points}: at least 2 points are needed")
     g = config.geometry
-    solution = solver(np.linspace(g.r_min, g.r_max, args.points), args.t)
-    write_profile_csv(args.output or sys.stdout, solution)
-    print(f"# exact {solver.name} solution at t = {args.t:g}", file=sys.stderr)
-    for key, value in solution.jumps.items():
-        print(f"#   {key:<24} r = {value:.10g}", file=sys.stderr)
-    for key, value in solution.info.items():
-        print(f"#   {key:<24} {value:.10g}", file=sys.stderr)
+    t = config.time.t_end if args.t is None else args.t
+    solution, omitted = finite_points(solver(np.linspace(g.r_min, g.r_max, args.points), t))
+    lines = [f"exact {solver.name} solution at t = {t:g}"]
+    lines += [f"  {key:<29} r = {value:.10g}" for key, value in solution.jumps.items()]
+    lines += [f"  {key:<29} {value:.10g}" for key, value in solution.info.items()]
+    lines += omitted
+    write_profile_csv(args.output or sys.stdout, solution, comments=lines)
+    if args.output:
+        print("\n".join(lines))
+        print(f"wrote {args.output}")
     return 0
 
 
@@ -336,7 +438,14 @@ def cmd_converge(args) -> int:
         unknown = [s for s in schemes if s not in SCHEMES]
         if unknown:
             raise ConfigError(f"--grid-schemes: unknown {', '.join(unknown)}; known: {', '.join(SCHEMES)}")
-    result = convergence_study(config, n0=n0, levels=levels, against=args.against, grid_schemes=schemes)
+    from sph1d.progress import StageBar
+
+    progress = StageBar(f"converge {config.name}")
+    try:
+        result = convergence_study(config, n0=n0, levels=levels, against=args.against, grid_schemes=schemes,
+                                   progress=progress)
+    finally:
+        progress.close()
     outdir = Path(args.outdir)
     write_convergence_csv(outdir / "convergence.csv", result)
     from sph1d.plotting import error_figure
@@ -349,8 +458,18 @@ def cmd_converge(args) -> int:
     for k, run in enumerate(result.runs):
         order = f"{result.orders[k]:7.3f}" if k < len(result.orders) else " " * 7
         print(f"  {run.n:>7} {result.l1[k]:>12.4e} {order} {run.steps:>8} {run.wall_time:>8.2f} {run.energy_imbalance:>+10.2e}")
-    for scheme, values in result.grid_errors.items():
-        print(f"  {scheme:<10} " + " ".join(f"{v:.3e}" for v in values))
+    if result.grid_errors:
+        from sph1d.verify.analysis import practical_orders
+
+        print("  grid schemes at the same N (cells): L1(rho) and order")
+        print(f"  {'N':>7} " + " ".join(f"{scheme:>19}" for scheme in result.grid_errors))
+        grid_orders = {scheme: list(practical_orders(values)) for scheme, values in result.grid_errors.items()}
+        for k, n in enumerate(result.n):
+            cells = []
+            for scheme, values in result.grid_errors.items():
+                order = f"{grid_orders[scheme][k]:7.3f}" if k < len(grid_orders[scheme]) else " " * 7
+                cells.append(f"{values[k]:>11.4e} {order}")
+            print(f"  {n:>7} " + " ".join(cells))
     print(f"  wrote {outdir / 'convergence.csv'}, {outdir / 'convergence.png'}")
     return 0
 
@@ -360,7 +479,13 @@ def cmd_paper(args) -> int:
 
     if not 0.0 < args.scale <= 1.0:
         raise ConfigError(f"--scale {args.scale!r} must be in (0, 1]")
-    sections, total = build_report(args.outdir, scale=args.scale)
+    from sph1d.progress import StageBar
+
+    progress = StageBar("paper")
+    try:
+        sections, total = build_report(args.outdir, scale=args.scale, progress=progress)
+    finally:
+        progress.close()
     for section in sections:
         print(f"{section.title}  ({section.seconds:.0f} s)")
         for what, paper, ours in section.rows:
@@ -379,34 +504,52 @@ def cmd_reference(args) -> int:
     bounds = (setup.left, setup.right)
     if not supports_reference(config, bounds, setup.eos):
         raise ConfigError("the grid reference solver supports walls, the centre and pistons with an ideal or isothermal gas")
+    from sph1d.progress import TimeBar
+
     cells = args.n or config.problem.reference_cells
-    profile = ReferenceComparison(config, bounds, setup.eos, cells, args.scheme).profiles([config.time.t_end])[0]
-    write_profile_csv(args.output or sys.stdout, profile)
-    print(f"# reference solution ({args.scheme}, {cells} cells) at t = {profile.t:g}", file=sys.stderr)
+    comparison = ReferenceComparison(config, bounds, setup.eos, cells, args.scheme)
+    bar = TimeBar(config.time.t_start, config.time.t_end, comparison.label)
+    try:
+        profile = comparison.profiles([config.time.t_end], on_step=bar)[0]
+    finally:
+        bar.close()
+    comment = f"reference solution ({args.scheme}, {cells} cells) of {config.name} at t = {profile.t:g}"
+    write_profile_csv(args.output or sys.stdout, profile, comments=[comment])
+    if args.output:
+        print(f"{comment}\nwrote {args.output}")
     return 0
 
 
-class _Progress:
-    """A progress bar over simulated time (tqdm, shown after 1 s, on a terminal only)."""
+def cmd_info(args) -> int:
+    from sph1d.stored import describe, read
 
-    def __init__(self, config, quiet: bool):
-        self.bar = None
-        if quiet or not sys.stderr.isatty():
-            return
-        from tqdm import tqdm
+    run = read(args.file)
+    if args.config:
+        print(to_toml(run.config, param_docs=parameter_docs(run.config.problem.name)))
+    else:
+        print(describe(run, args.file))
+    return 0
 
-        self.bar = tqdm(total=config.time.t_end - config.time.t_start, delay=1.0, unit="t", file=sys.stderr,
-                        bar_format="{l_bar}{bar}| t {n:.4g}/{total:.4g} [{elapsed}<{remaining}{postfix}]")
 
-    def step(self, state, dt, step) -> None:
-        if self.bar is not None:
-            self.bar.update(dt)
-            if step % 50 == 0:
-                self.bar.set_postfix_str(f"steps {step}, dt {dt:.2e}", refresh=False)
+def cmd_plot(args) -> int:
+    from sph1d.progress import CompileWatch, TimeBar
+    from sph1d.stored import animate, plot, read
 
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
+    run = read(args.file)
+    if args.animate and (args.time or args.output):
+        raise ConfigError("--animate draws every snapshot into its own file: give it without --time and -o")
+    bar = TimeBar(run.config.time.t_start, run.snapshots[-1].t, "grid reference solution")
+    with CompileWatch(notice=not args.cold):
+        try:
+            if args.animate:
+                target = animate(run, args.animate, reference=not args.no_reference, on_step=bar)
+            else:
+                target = args.output or str(Path(args.file).with_suffix(".plot.png"))
+                plot(run, target, times=args.time, reference=not args.no_reference, on_step=bar)
+        finally:
+            bar.close()
+    print(f"wrote {target}")
+    return 0
 
 
 COMMANDS = {
@@ -417,6 +560,8 @@ COMMANDS = {
     "converge": cmd_converge,
     "paper": cmd_paper,
     "reference": cmd_reference,
+    "info": cmd_info,
+    "plot": cmd_plot,
 }
 COMPILING = ("run", "converge", "paper", "reference")  # the commands that run compiled loops
 

@@ -31,7 +31,7 @@ import os
 import resource
 import shutil
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import h5py
@@ -229,6 +229,7 @@ class RunFile:
     snapshots: list[ParticleState]
     code_version: str
     status: str
+    steps: list[int] = field(default_factory=list)  # the step count at each snapshot
 
 
 def read_run(path: str | Path, wait: float = 5.0) -> RunFile:
@@ -236,12 +237,13 @@ def read_run(path: str | Path, wait: float = 5.0) -> RunFile:
     up to ``wait`` seconds are spent waiting for a snapshot being written)."""
     with _open_h5(Path(path), "r", wait) as fh:
         config = from_toml_text(fh.attrs["config"], source=str(path))
-        snapshots = []
+        snapshots, steps = [], []
         for key in sorted(fh["snapshots"]):
             group = fh["snapshots"][key]
             arrays = {short: np.array(group[long]) for short, long in STANDARD_NAMES.items()}
             snapshots.append(ParticleState(t=float(group.attrs["t"]), **arrays))
-        return RunFile(config, snapshots, str(fh.attrs["code_version"]), str(fh.attrs["status"]))
+            steps.append(int(group.attrs["step"]))
+        return RunFile(config, snapshots, str(fh.attrs["code_version"]), str(fh.attrs["status"]), steps)
 
 
 def _room(path: Path) -> int:
@@ -276,24 +278,30 @@ def write_particles_csv(target, state: ParticleState) -> None:
     _write_table(target, PARTICLE_COLUMNS, columns)
 
 
-def write_profile_csv(target, profile) -> None:
-    """A profile (exact or reference) with header exactly r,rho,u,p,e, r ascending; a path or a stream."""
+def write_profile_csv(target, profile, comments=()) -> None:
+    """A profile (exact or reference) with header exactly r,rho,u,p,e, r ascending; a path or a stream.
+
+    ``comments`` are written first, each line led by ``# `` (numpy.loadtxt and
+    pandas.read_csv(comment="#") skip them).
+    """
     columns = [np.asarray(getattr(profile, name), dtype=float) for name in PROFILE_FIELDS]
     order = np.argsort(columns[0], kind="stable")
-    _write_table(target, PROFILE_COLUMNS, [c[order] for c in columns])
+    _write_table(target, PROFILE_COLUMNS, [c[order] for c in columns], comments)
 
 
-def _write_table(target, header, columns) -> None:
+def _write_table(target, header, columns, comments=()) -> None:
     if hasattr(target, "write"):
-        _write_rows(target, header, columns)
+        _write_rows(target, header, columns, comments)
         return
     path = Path(target)
     path.parent.mkdir(parents=True, exist_ok=True)
     with path.open("w", newline="") as fh:
-        _write_rows(fh, header, columns)
+        _write_rows(fh, header, columns, comments)
 
 
-def _write_rows(stream, header, columns) -> None:
+def _write_rows(stream, header, columns, comments=()) -> None:
+    for line in comments:
+        stream.write(f"# {line}\n")
     writer = csv.writer(stream, lineterminator="\n")
     writer.writerow(header)
     for row in zip(*columns):

@@ -19,7 +19,11 @@ PANELS = (
     ("pressure", "p", "pressure P"),
     ("specific_internal_energy", "e", "internal energy E"),
 )
-LINE_STYLES = ("--", ":", "-.", (0, (5, 1, 1, 1, 1, 1)))
+# Okabe & Ito's colour-blind-safe palette; each curve also has its own marker (or dash), so greyscale reads too
+COLOURS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9")
+MARKERS = ("o", "s", "^", "v", "D", "P")
+REFERENCE_DASHES = ("-", "--", "-.", ":")
+MARKERS_UP_TO = 2000  # particles drawn as markers up to this many; as a line beyond (a band of markers hides the curve)
 
 
 @contextmanager
@@ -33,6 +37,49 @@ def style():
             yield Figure
 
 
+def _unique(labels) -> list[str]:
+    """The labels with repeats hidden from the legend (the same solution at several times is one entry)."""
+    return [name if name not in labels[:k] else "_nolegend_" for k, name in enumerate(labels)]
+
+
+def _draw(ax, states, references, long: str, short: str) -> None:
+    """One panel: particles as coloured markers (or lines), the references as black lines above them."""
+    dash = {}
+    for (profile, name), shown in zip(references, _unique([n for _, n in references])):
+        style = REFERENCE_DASHES[dash.setdefault(name, len(dash)) % len(REFERENCE_DASHES)]
+        ax.plot(profile.position, getattr(profile, long), linestyle=style, color="black", lw=1.1, zorder=4,
+                label=shown)
+    for k, (state, name) in enumerate(states):
+        colour, marker = COLOURS[k % len(COLOURS)], MARKERS[k % len(MARKERS)]
+        if state.n <= MARKERS_UP_TO:
+            ax.plot(state.r, getattr(state, short), linestyle="none", marker=marker, markersize=3.2 if state.n <= 500 else 2.2,
+                    markerfacecolor=colour, markeredgecolor=colour, markeredgewidth=0.3, alpha=0.85, zorder=3,
+                    label=name)
+        else:
+            ax.plot(state.r, getattr(state, short), "-", color=colour, lw=1.3, zorder=3, label=name)
+
+
+def _limits(states, references, short: str, long: str) -> tuple[float, float] | None:
+    """A y-range holding the particles and the finite reference values, the latter cut at 3 times the
+    particles' span (a solution that runs to infinity, Sedov's E at r = 0, then leaves the frame at its
+    spike only)."""
+    import numpy as np
+
+    ours = [np.asarray(getattr(s, short), dtype=float) for s, _ in states]
+    theirs = [np.asarray(getattr(p, long), dtype=float) for p, _ in references]
+    ours = np.concatenate([v[np.isfinite(v)] for v in ours]) if ours else np.array([])
+    theirs = np.concatenate([v[np.isfinite(v)] for v in theirs]) if theirs else np.array([])
+    both = np.concatenate([ours, theirs])
+    if both.size == 0:
+        return None
+    lo, hi = float(both.min()), float(both.max())
+    if ours.size:
+        span = max(float(ours.max() - ours.min()), 1e-300)
+        lo, hi = max(lo, float(ours.min()) - 3.0 * span), min(hi, float(ours.max()) + 3.0 * span)
+    pad = 0.05 * max(hi - lo, 1e-300)
+    return lo - pad, hi + pad
+
+
 def profile_figure(
     states: Sequence[tuple[object, str]],
     references: Sequence[tuple[object, str]] = (),
@@ -43,72 +90,116 @@ def profile_figure(
 ):
     """A 2x2 (or 1x2) figure of profiles.
 
-    ``states``: (particle state, label) pairs drawn as broken lines;
-    ``references``: (profile with standard field names, label) pairs drawn
-    as solid black lines, one legend entry per label (the solution at
-    several times is one label).  ``fields`` limits the panels (e.g.
-    velocity, density).
+    ``states``: (particle state, label) pairs, each with its own colour and
+    marker (a line beyond ``MARKERS_UP_TO`` particles); ``references``:
+    (profile with standard field names, label) pairs drawn as black lines
+    above the particles, one dash style and one legend entry per label.
+    The legend sits below the panels, on no data.  ``fields`` limits the
+    panels (e.g. velocity, density).
     """
     panels = [p for p in PANELS if fields is None or p[0] in fields]
     with style() as Figure:
         rows = 1 if len(panels) <= 2 else 2
         cols = 2 if len(panels) > 1 else 1
-        fig = Figure(figsize=(8.0, 3.3 * rows))
+        fig = Figure(figsize=(8.0, 3.0 * rows + 0.6), layout="constrained")
         axes = fig.subplots(rows, cols, squeeze=False)
-        reference_labels = [name if name not in [n for _, n in references[:k]] else "_nolegend_"
-                            for k, (_, name) in enumerate(references)]
         for ax, (long, short, label) in zip(axes.flat, panels):
-            for (profile, _), name in zip(references, reference_labels):
-                ax.plot(profile.position, getattr(profile, long), "-", color="black", lw=1.0, label=name)
-            for k, (state, name) in enumerate(states):
-                ax.plot(state.r, getattr(state, short), linestyle=LINE_STYLES[k % len(LINE_STYLES)],
-                        color="black" if k % 2 == 0 else "0.4", marker="." if len(states) == 1 else None,
-                        markersize=2.5, lw=0.9, label=name)
-            _limit_to_particles(ax, [getattr(state, short) for state, _ in states])
+            _draw(ax, states, references, long, short)
+            limits = _limits(states, references, short, long)
+            if limits is not None:
+                ax.set_ylim(*limits)
             ax.set_xlabel(xlabel)
             ax.set_ylabel(label)
         for ax in list(axes.flat)[len(panels):]:
             ax.set_visible(False)
-        axes.flat[0].legend(loc="best")
+        handles, labels = axes.flat[0].get_legend_handles_labels()
+        if handles:
+            fig.legend(handles, labels, loc="outside lower center", ncols=min(len(handles), 3), markerscale=2.0)
         if title:
             fig.suptitle(title)
-        fig.tight_layout()
         return fig
 
 
-def _limit_to_particles(ax, values) -> None:
-    """Keep the y-range on the particles when a reference runs off to infinity (Sedov's E at r = 0)."""
+def animation(target, states, profiles=(), *, particle_label: str = "SPH", reference_label: str = "",
+              title: str = "", xlabel: str = "r", fps: float = 5.0):
+    """Write an animation of ``states`` (each against the profile at its time, if given) to ``target``:
+    ``.gif`` through Pillow, ``.mp4`` through ffmpeg (matplotlib's writers); the axes keep one range
+    over all frames."""
+    from pathlib import Path
+
+    from matplotlib import animation as writers
+
+    from sph1d.config import ConfigError
+
+    target = Path(target)
+    suffix = target.suffix.lower()
+    if suffix == ".gif":
+        writer = writers.PillowWriter(fps=fps)
+    elif suffix == ".mp4":
+        if not writers.writers.is_available("ffmpeg"):
+            raise ConfigError(f"{target}: an MP4 needs ffmpeg on the PATH (not found); a .gif needs only Pillow")
+        writer = writers.FFMpegWriter(fps=fps)
+    else:
+        raise ConfigError(f"{target}: the animation's file name must end in .gif or .mp4")
+    profiles = list(profiles)
+    pairs = [(p, reference_label) for p in profiles]
+    with style() as Figure:
+        fig = Figure(figsize=(8.0, 6.6), layout="constrained")
+        axes = fig.subplots(2, 2)
+        every = [(s, particle_label) for s in states]
+        limits = [_limits(every, pairs, short, long) for long, short, _ in PANELS]
+        xmin = min(float(s.r.min()) for s in states)
+        xmax = max(float(s.r.max()) for s in states)
+        with writer.saving(fig, str(target), dpi=100):
+            for k, state in enumerate(states):
+                for ax, (long, short, label), ylim in zip(axes.flat, PANELS, limits):
+                    ax.clear()
+                    _draw(ax, [(state, particle_label)], pairs[k:k + 1] if pairs else [], long, short)
+                    ax.set_xlim(xmin, xmax)
+                    if ylim is not None:
+                        ax.set_ylim(*ylim)
+                    ax.set_xlabel(xlabel)
+                    ax.set_ylabel(label)
+                for legend in fig.legends:
+                    legend.remove()
+                handles, labels = axes.flat[0].get_legend_handles_labels()
+                fig.legend(handles, labels, loc="outside lower center", ncols=2)
+                fig.suptitle(f"{title}, t = {state.t:g}" if title else f"t = {state.t:g}")
+                writer.grab_frame()
+    return target
+
+
+def error_figure(h, errors: dict[str, Sequence[float]], *, title: str = "", ylabel: str = "L1 error of ρ",
+                 xlabel: str = "particle spacing Δ = (r_max − r_min)/N   (h = 2Δ)"):
+    """Log-log error against the spacing (``h``: the particle spacing, or cell width, of each level), one
+    line per method: SPH first (black, solid), the others in colour, each with its own marker and dash;
+    a dotted line of slope 1 for reference."""
+    import textwrap
+
     import numpy as np
-
-    finite = np.concatenate([np.asarray(v)[np.isfinite(v)] for v in values]) if values else np.array([])
-    if finite.size == 0:
-        return
-    lo, hi = float(finite.min()), float(finite.max())
-    span = max(hi - lo, 1e-300)
-    bottom, top = ax.get_ylim()
-    if top > hi + 2.0 * span or bottom < lo - 2.0 * span:
-        ax.set_ylim(max(bottom, lo - 0.1 * span), min(top, hi + 0.1 * span))
-
-
-def error_figure(h, errors: dict[str, Sequence[float]], *, title: str = "", ylabel: str = "L1 error of ρ"):
-    """Log-log error against the spacing h, one line per method."""
-    markers = ("o", "s", "^", "v", "D", "x", "+", "*")
     from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator
 
+    dashes = ("--", "-.", (0, (5, 1, 1, 1, 1, 1)), ":")
     with style() as Figure:
-        fig = Figure(figsize=(5.0, 4.0))
+        fig = Figure(figsize=(5.4, 4.4), layout="constrained")
         ax = fig.subplots()
         for k, (name, values) in enumerate(errors.items()):
-            ax.loglog(h, values, marker=markers[k % len(markers)], linestyle="-" if k == 0 else "--",
-                      color="black" if k == 0 else "0.4", label=name)
-        ax.set_xlabel("h")
+            if k == 0:
+                ax.loglog(h, values, marker="o", linestyle="-", color="black", lw=1.6, label=name, zorder=4)
+            else:
+                ax.loglog(h, values, marker=MARKERS[k % len(MARKERS)], linestyle=dashes[(k - 1) % len(dashes)],
+                          color=COLOURS[(k - 1) % len(COLOURS)], label=name)
+        first = np.asarray(next(iter(errors.values())), dtype=float) if errors else np.array([])
+        if first.size and np.all(np.isfinite(first)):
+            spacing = np.asarray(h, dtype=float)
+            ax.loglog(spacing, first[0] * spacing / spacing[0], ":", color="0.5", lw=1.0, label="slope 1")
+        ax.set_xlabel(xlabel)
         ax.set_ylabel(ylabel)
-        # h spans a decade or two: a tick at every measured h (log minor labels overlap)
+        # the spacing spans a decade or two: a tick at every measured value (log minor labels overlap)
         ax.xaxis.set_major_locator(FixedLocator(h))
         ax.xaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:.3g}"))
         ax.xaxis.set_minor_locator(NullLocator())
         ax.legend(loc="best")
         if title:
-            ax.set_title(title)
-        fig.tight_layout()
+            fig.suptitle("\n".join(textwrap.wrap(title, 60)), fontsize=10)
         return fig

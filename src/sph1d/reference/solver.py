@@ -12,7 +12,7 @@ from __future__ import annotations
 import logging
 import math
 import numbers
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -56,6 +56,7 @@ def solve(
     riemann: str | None = None,
     limiter: str | None = None,
     max_dt: float | None = None,
+    on_step: Callable[[float], None] | None = None,
 ) -> GridSolution:
     """Solve the gas-dynamics equations of symmetry index nu on a grid.
 
@@ -84,6 +85,7 @@ def solve(
     limiter : slope limiter of muscl and lagrange2: "minmod", "van_leer", "mc"
         (default: the scheme's ``default_limiter``).
     max_dt : optional upper bound of the time step.
+    on_step : optional ``on_step(t)`` after every step (a progress bar).
 
     Returns
     -------
@@ -170,6 +172,8 @@ def solve(
             grid.advance(t, dt)
             t = stop if t + dt >= stop else t + dt
             steps += 1
+            if on_step is not None:
+                on_step(t)
         if stop in times:
             snapshots.append(record(t, steps))
     logger.debug("solve: %s reached t = %g in %d steps", spec.name, t, steps)

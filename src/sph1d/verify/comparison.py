@@ -109,7 +109,8 @@ class ReferenceComparison(Comparison):
             initial=regions, left=boundary(self.left), right=boundary(self.right), t_start=c.time.t_start, **gas,
         )
 
-    def profiles(self, times) -> list[Profile]:
+    def profiles(self, times, on_step=None) -> list[Profile]:
+        """The solution at ``times``, from the cache or computed (``on_step(t)`` after each grid step)."""
         from sph1d.reference import solve
         from sph1d.reference.cache import cached
 
@@ -122,7 +123,8 @@ class ReferenceComparison(Comparison):
         def compute():
             log.info("computing the %s", self.label)
             riemann = {"riemann": REFERENCE_RIEMANN} if self.eos.uses_energy else {}
-            return solve(self.scheme, t_end=max(times), output_times=times, **riemann, **self._arguments())
+            return solve(self.scheme, t_end=max(times), output_times=times, on_step=on_step, **riemann,
+                         **self._arguments())
 
         solution = cached(key, compute)
         out = []

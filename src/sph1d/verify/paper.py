@@ -52,7 +52,8 @@ def _figure(outdir: Path, name: str, states, references, fields=None, xlabel="r"
     return name
 
 
-def blast_section(outdir: Path, scale: float, grid_schemes: tuple[str, ...], overrides=(), levels=None) -> Section:
+def blast_section(outdir: Path, scale: float, grid_schemes: tuple[str, ...], overrides=(), levels=None,
+                  progress=None) -> Section:
     from sph1d.plotting import error_figure
     from sph1d.problems import blast
 
@@ -61,7 +62,8 @@ def blast_section(outdir: Path, scale: float, grid_schemes: tuple[str, ...], ove
     n0, paper_levels = blast.CONVERGENCE
     levels = levels or paper_levels
     n0 = max(20, int(round(n0 * scale)))
-    study = convergence_study(config, n0=n0, levels=levels, against="reference", grid_schemes=grid_schemes)
+    study = convergence_study(config, n0=n0, levels=levels, against="reference", grid_schemes=grid_schemes,
+                              progress=progress)
     write_convergence_csv(outdir / "convergence.csv", study)
     coarse, fine = study.runs[0], study.runs[-1]
     profile = study.profile
@@ -106,7 +108,7 @@ def profile_section(title, problem, outdir, scale, *, nu=None, sizes=None, times
             compared = simulation.compare(state)
             if compared is not None and (n == (sizes or [base.particles.n])[-1]):
                 comparison, profile, error = compared
-                references.append((profile, comparison.label))
+                references.append((profile, comparison.label + (f", t = {t:g}" if len(wanted) > 1 else "")))
                 section.rows.append((f"L1(ρ), N = {config.particles.n}, t = {t:g}", "—", f"{error:.3e}"))
         energy = f", energy {result.balance.energy_imbalance:+.2e}" if result.energy_uses else ""
         section.rows.append((f"run, N = {config.particles.n}", "—", f"{result.steps} steps, {result.wall_time:.1f} s{energy}"))
@@ -122,14 +124,20 @@ def _shock_position(state, threshold):
     return float(state.r[above[-1]]) if above.size else float("nan")
 
 
+SECTIONS = 6  # the sections of the report, as build_report makes them
+
+
 def build_report(outdir: str | Path, *, scale: float = 1.0, grid_schemes=("godunov", "muscl", "ppm", "lagrange2"),
-                 overrides: dict[str, list[str]] | None = None, levels: int | None = None, sedov_floor: int = 2000):
+                 overrides: dict[str, list[str]] | None = None, levels: int | None = None, sedov_floor: int = 2000,
+                 progress=None):
     """Run everything and write the report; returns (sections, seconds).
 
     ``overrides`` maps a problem name to config overrides (for a quick or a
     different study); ``levels`` shortens the convergence study; the point
     explosion keeps at least ``sedov_floor`` particles (10 in the hot ball
     for the paper's set-up: fewer do not resolve the explosion).
+    ``progress(stage, done, total)`` is called as each section begins and
+    ends and as each part of the convergence study ends (``done`` counts sections).
     """
     overrides = overrides or {}
     outdir = Path(outdir)
@@ -138,12 +146,20 @@ def build_report(outdir: str | Path, *, scale: float = 1.0, grid_schemes=("godun
     sections = []
 
     def timed(make):
+        if progress is not None:
+            progress(f"section {len(sections) + 1} of {SECTIONS}, under way", len(sections), SECTIONS)
         t0 = time.perf_counter()
         section = make()
         section.seconds = time.perf_counter() - t0
         sections.append(section)
+        if progress is not None:
+            progress(section.title, len(sections), SECTIONS)
 
-    timed(lambda: blast_section(outdir, scale, tuple(grid_schemes), overrides.get("blast", ()), levels))
+    def study_part(stage, done, total):
+        if progress is not None:
+            progress(f"{stage} (convergence study, {done} of {total} parts)", len(sections), SECTIONS)
+
+    timed(lambda: blast_section(outdir, scale, tuple(grid_schemes), overrides.get("blast", ()), levels, study_part))
     timed(lambda: profile_section("Spherical Riemann problem (Fig. 3)", "sod", outdir, scale, nu=2,
                                   figure="fig3_sod_spherical.png", overrides=overrides.get("sod", ())))
 

@@ -16,6 +16,7 @@ import os
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
@@ -99,18 +100,41 @@ def _reference(config: Config, against: str, finest: int):
 
 
 def convergence_study(config: Config, *, n0: int, levels: int, against: str = "auto",
-                      grid_schemes: tuple[str, ...] = (), workers: int | None = None) -> ConvergenceResult:
-    """Run ``config`` at N_k = n0 2^(k-1) and measure L1(rho) against one reference."""
+                      grid_schemes: tuple[str, ...] = (), workers: int | None = None,
+                      progress: Callable[[str, int, int], None] | None = None) -> ConvergenceResult:
+    """Run ``config`` at N_k = n0 2^(k-1) and measure L1(rho) against one reference.
+
+    ``progress(stage, done, total)`` is called as each part ends (the
+    reference, each level, each grid scheme) and before the reference, for a progress bar.
+    """
     ns = resolutions(n0, levels)
+    total = 1 + len(ns) + len(grid_schemes)
+    done = [0]
+
+    def ended(stage: str) -> None:
+        done[0] += 1
+        if progress is not None:
+            progress(stage, done[0], total)
+
     cold = nothing_compiled()  # before the reference compiles anything
+    if progress is not None:
+        progress("the reference solution, under way", 0, total)
     comparison, profile = _reference(config, against, ns[-1])
+    ended(f"the {comparison.label}")
     workers = workers or min(len(ns), os.cpu_count() or 1)
     configs = level_configs(config, ns, workers)
     # with nothing compiled yet, the two smallest runs compile here once instead of in every worker
     # (the smallest alone may be a single chunk of block steps, which leaves functions uncompiled)
-    first = [run_one(c) for c in configs[:2]] if cold else []
+    first = []
+    for c in configs[:2] if cold else []:
+        first.append(run_one(c))
+        ended(f"N = {c.particles.n}")
+    later = []
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        runs = first + list(pool.map(run_one, configs[len(first):][::-1]))[::-1]  # the longest first
+        for run in pool.map(run_one, configs[len(first):][::-1]):  # the longest first
+            later.append(run)
+            ended(f"N = {run.n}")
+    runs = first + later[::-1]
     errors = [density_error(run.final, profile, config, run.ends) for run in runs]
     width = config.geometry.r_max - config.geometry.r_min
     result = ConvergenceResult(
@@ -119,6 +143,7 @@ def convergence_study(config: Config, *, n0: int, levels: int, against: str = "a
     )
     for scheme in grid_schemes:
         result.grid_errors[scheme] = grid_scheme_errors(config, scheme, ns, profile)
+        ended(f"grid scheme {scheme}")
     return result
 
 
@@ -148,12 +173,23 @@ def grid_scheme_errors(config: Config, scheme: str, cells: list[int], profile: P
 
 
 def write_convergence_csv(path: str | Path, result: ConvergenceResult) -> None:
-    """Header exactly n,l1_rho,order; the order is empty on the last row."""
+    """Columns n,l1_rho,order first, then spacing, steps, wall_s, energy_imbalance of the SPH runs, then
+    l1_rho_<scheme>,order_<scheme> for each grid scheme; an order is empty on the last row."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    grid_orders = {scheme: list(practical_orders(values)) for scheme, values in result.grid_errors.items()}
+
+    def order(values, k):
+        return f"{values[k]:.4f}" if k < len(values) else ""
+
     with path.open("w", newline="") as fh:
         writer = csv.writer(fh, lineterminator="\n")
-        writer.writerow(["n", "l1_rho", "order"])
+        writer.writerow(["n", "l1_rho", "order", "spacing", "steps", "wall_s", "energy_imbalance",
+                         *(f"{what}_{scheme}" for scheme in result.grid_errors for what in ("l1_rho", "order"))])
         for k, (n, error) in enumerate(zip(result.n, result.l1)):
-            order = f"{result.orders[k]:.4f}" if k < len(result.orders) else ""
-            writer.writerow([n, repr(float(error)), order])
+            run = result.runs[k] if k < len(result.runs) else None
+            sph = [repr(float(result.spacing[k])), run.steps if run else "", f"{run.wall_time:.3f}" if run else "",
+                   repr(float(run.energy_imbalance)) if run else ""]
+            grid = [cell for scheme, values in result.grid_errors.items()
+                    for cell in (repr(float(values[k])), order(grid_orders[scheme], k))]
+            writer.writerow([n, repr(float(error)), order(result.orders, k), *sph, *grid])
