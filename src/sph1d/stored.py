@@ -86,8 +86,8 @@ def describe(run, path: str | Path = "") -> str:
     ]
     steps = run.steps if run.steps else [None] * len(run.snapshots)
     for k, (state, step) in enumerate(zip(run.snapshots, steps)):
-        at = f", step {step}" if step is not None else ""
-        lines.append(f"    {k:>4}  t = {state.t:<12g}{at}")
+        at = f"  step {step}" if step is not None else ""
+        lines.append(f"    {k:>4}  t = {state.t:<11g}{at}")
     if len(run.snapshots) > 1:
         b = balance(run)
         span = f"t = {run.snapshots[0].t:g} to {run.snapshots[-1].t:g}"
