@@ -60,9 +60,9 @@ def _draw(ax, states, references, long: str, short: str) -> None:
 
 
 def _limits(states, references, short: str, long: str) -> tuple[float, float] | None:
-    """A y-range holding the particles and the finite reference values, the latter cut at 3 times the
-    particles' span (a solution that runs to infinity, Sedov's E at r = 0, then leaves the frame at its
-    spike only)."""
+    """A y-range holding the particles and the finite reference values, the latter cut at half the
+    particles' span beyond them (a solution that runs to infinity, E at the centre of a point explosion
+    or a reflected converging shock, then leaves the frame at its spike only)."""
     import numpy as np
 
     ours = [np.asarray(getattr(s, short), dtype=float) for s, _ in states]
@@ -75,7 +75,7 @@ def _limits(states, references, short: str, long: str) -> tuple[float, float] | 
     lo, hi = float(both.min()), float(both.max())
     if ours.size:
         span = max(float(ours.max() - ours.min()), 1e-300)
-        lo, hi = max(lo, float(ours.min()) - 3.0 * span), min(hi, float(ours.max()) + 3.0 * span)
+        lo, hi = max(lo, float(ours.min()) - 0.5 * span), min(hi, float(ours.max()) + 0.5 * span)
     pad = 0.05 * max(hi - lo, 1e-300)
     return lo - pad, hi + pad
 
@@ -114,7 +114,13 @@ def profile_figure(
             ax.set_visible(False)
         handles, labels = axes.flat[0].get_legend_handles_labels()
         if handles:
-            fig.legend(handles, labels, loc="outside lower center", ncols=min(len(handles), 3), markerscale=2.0)
+            columns = min(len(handles), 3)
+            solutions = len(handles) - len(states)  # drawn first, one entry per label
+            if 1 < solutions == len(states):  # a solution per output time: a column per time, the solution above
+                columns = solutions
+                order = [k for pair in zip(range(solutions), range(solutions, len(handles))) for k in pair]
+                handles, labels = [handles[k] for k in order], [labels[k] for k in order]
+            fig.legend(handles, labels, loc="outside lower center", ncols=columns, markerscale=2.0)
         if title:
             fig.suptitle(title)
         return fig
