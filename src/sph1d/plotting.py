@@ -23,7 +23,8 @@ PANELS = (
 COLOURS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9")
 MARKERS = ("o", "s", "^", "v", "D", "P")
 REFERENCE_DASHES = ("-", "--", "-.", ":")
-MARKERS_UP_TO = 2000  # particles drawn as markers up to this many; as a line beyond (a band of markers hides the curve)
+MARKERS_UP_TO = 2000  # particles drawn as markers up to this many; as a broad line beyond (a band of markers hides the curve)
+SINGULAR_RANGE = 1e3  # a solution that runs off to infinity is drawn up to this many times the particles' largest value
 
 
 @contextmanager
@@ -47,7 +48,7 @@ def _draw(ax, states, references, long: str, short: str) -> None:
     dash = {}
     for (profile, name), shown in zip(references, _unique([n for _, n in references])):
         style = REFERENCE_DASHES[dash.setdefault(name, len(dash)) % len(REFERENCE_DASHES)]
-        ax.plot(profile.position, getattr(profile, long), linestyle=style, color="black", lw=1.1, zorder=4,
+        ax.plot(profile.position, getattr(profile, long), linestyle=style, color="black", lw=0.9, zorder=4,
                 label=shown)
     for k, (state, name) in enumerate(states):
         colour, marker = COLOURS[k % len(COLOURS)], MARKERS[k % len(MARKERS)]
@@ -56,13 +57,18 @@ def _draw(ax, states, references, long: str, short: str) -> None:
                     markerfacecolor=colour, markeredgecolor=colour, markeredgewidth=0.3, alpha=0.85, zorder=3,
                     label=name)
         else:
-            ax.plot(state.r, getattr(state, short), "-", color=colour, lw=1.3, zorder=3, label=name)
+            ax.plot(state.r, getattr(state, short), "-", color=colour, lw=2.8, alpha=0.8, zorder=3, label=name)
 
 
-def _limits(states, references, short: str, long: str) -> tuple[float, float] | None:
-    """A y-range holding the particles and the finite reference values, the latter cut at half the
-    particles' span beyond them (a solution that runs to infinity, E at the centre of a point explosion
-    or a reflected converging shock, then leaves the frame at its spike only)."""
+def _frame(states, references, short: str, long: str):
+    """The y-axis of a panel: (bottom, top, scale keywords) holding the particles and the finite reference
+    values, or None if there is nothing to hold.
+
+    Where the reference runs far beyond the particles (the internal energy at the centre of a point
+    explosion or of a reflected converging shock grows without bound) the axis becomes symmetric-log
+    (linear near zero, logarithmic beyond), up to ``SINGULAR_RANGE`` times the particles' largest value,
+    so the solution stays in the frame except at its spike.
+    """
     import numpy as np
 
     ours = [np.asarray(getattr(s, short), dtype=float) for s, _ in states]
@@ -74,10 +80,21 @@ def _limits(states, references, short: str, long: str) -> tuple[float, float] | 
         return None
     lo, hi = float(both.min()), float(both.max())
     if ours.size:
+        top = float(np.abs(ours).max())
+        if hi > 3.0 * top > 0.0 and float(ours.min()) >= 0.0:
+            return 0.0, min(hi, SINGULAR_RANGE * top), {"value": "symlog", "linthresh": 1e-3 * top}
         span = max(float(ours.max() - ours.min()), 1e-300)
         lo, hi = max(lo, float(ours.min()) - 0.5 * span), min(hi, float(ours.max()) + 0.5 * span)
     pad = 0.05 * max(hi - lo, 1e-300)
-    return lo - pad, hi + pad
+    return lo - pad, hi + pad, {}
+
+
+def _set_frame(ax, frame) -> None:
+    if frame is not None:
+        bottom, top, scale = frame
+        if scale:
+            ax.set_yscale(**scale)
+        ax.set_ylim(bottom, top)
 
 
 def profile_figure(
@@ -105,9 +122,7 @@ def profile_figure(
         axes = fig.subplots(rows, cols, squeeze=False)
         for ax, (long, short, label) in zip(axes.flat, panels):
             _draw(ax, states, references, long, short)
-            limits = _limits(states, references, short, long)
-            if limits is not None:
-                ax.set_ylim(*limits)
+            _set_frame(ax, _frame(states, references, short, long))
             ax.set_xlabel(xlabel)
             ax.set_ylabel(label)
         for ax in list(axes.flat)[len(panels):]:
@@ -153,17 +168,16 @@ def animation(target, states, profiles=(), *, particle_label: str = "SPH", refer
         fig = Figure(figsize=(8.0, 6.6), layout="constrained")
         axes = fig.subplots(2, 2)
         every = [(s, particle_label) for s in states]
-        limits = [_limits(every, pairs, short, long) for long, short, _ in PANELS]
+        frames = [_frame(every, pairs, short, long) for long, short, _ in PANELS]
         xmin = min(float(s.r.min()) for s in states)
         xmax = max(float(s.r.max()) for s in states)
         with writer.saving(fig, str(target), dpi=100):
             for k, state in enumerate(states):
-                for ax, (long, short, label), ylim in zip(axes.flat, PANELS, limits):
+                for ax, (long, short, label), frame in zip(axes.flat, PANELS, frames):
                     ax.clear()
                     _draw(ax, [(state, particle_label)], pairs[k:k + 1] if pairs else [], long, short)
                     ax.set_xlim(xmin, xmax)
-                    if ylim is not None:
-                        ax.set_ylim(*ylim)
+                    _set_frame(ax, frame)
                     ax.set_xlabel(xlabel)
                     ax.set_ylabel(label)
                 for legend in fig.legends:
@@ -185,7 +199,7 @@ def error_figure(h, errors: dict[str, Sequence[float]], *, title: str = "", ylab
     import numpy as np
     from matplotlib.ticker import FixedLocator, FuncFormatter, NullLocator
 
-    dashes = ("--", "-.", (0, (5, 1, 1, 1, 1, 1)), ":")
+    dashes = ("--", "-.", (0, (5, 1, 1, 1, 1, 1)), (0, (3, 1, 1, 1)))  # the dotted line is the slope guide
     with style() as Figure:
         fig = Figure(figsize=(5.4, 4.4), layout="constrained")
         ax = fig.subplots()
