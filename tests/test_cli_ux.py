@@ -75,6 +75,7 @@ def test_plot_draws_the_run_against_its_solution(tiny_run, capsys):
         assert image.size[0] > 600 and image.size[1] > 400
 
 
+@pytest.mark.slow  # four frames drawn: 15-20 s on a busy 2-core machine
 def test_plot_animates_every_snapshot(tiny_run, tmp_path):
     target = tmp_path / "sod.gif"
     assert main(["plot", str(tiny_run), "--animate", str(target)]) == 0
@@ -167,3 +168,23 @@ def test_the_block_step_bar_ends_at_its_total_with_the_run_s_step_count(monkeypa
         assert seen[-1][1] == result.steps and bar.steps == result.steps
         assert bar.bar.format_dict["n"] == pytest.approx(bar.total)
         bar.close(result.steps)
+
+
+def test_a_compile_is_announced_once_and_timed(capsys):
+    """numba's compile event comes only on a cache miss: a function compiled here is one."""
+    import numba
+
+    from sph1d.progress import CompileWatch
+
+    @numba.njit
+    def twice(x):
+        return 2.0 * x
+
+    ended = []
+    with CompileWatch() as watch:
+        watch.add_listener(ended.append)
+        assert twice(1.5) == 3.0
+        assert twice(2.5) == 5.0  # compiled already: no second event
+    assert watch.count == 1 and watch.seconds > 0.0 and ended == [watch.seconds]
+    err = capsys.readouterr().err
+    assert err.count("compiling") == 1 and "twice" in err and "cached afterwards" in err

@@ -1,10 +1,11 @@
 """Profile figures in the style of the paper: velocity, density, pressure, internal energy.
 
-Every function returns a matplotlib Figure built through the object API
+Every function builds matplotlib Figures through the object API
 (:class:`matplotlib.figure.Figure`, not pyplot: nothing is registered in
-pyplot's figure manager, so nothing is left open); the package style sheet
-is applied in a context, never globally, and matplotlib is imported only
-when a figure is drawn.
+pyplot's figure manager, so nothing is left open) and returns one, except
+:func:`animation`, which writes its frames to a file; the package style
+sheet is applied in a context, never globally, and matplotlib is imported
+only when a figure is drawn.
 """
 
 from __future__ import annotations
@@ -148,6 +149,7 @@ def animation(target, states, profiles=(), *, particle_label: str = "SPH", refer
     over all frames."""
     from pathlib import Path
 
+    import matplotlib
     from matplotlib import animation as writers
 
     from sph1d.config import ConfigError
@@ -171,21 +173,26 @@ def animation(target, states, profiles=(), *, particle_label: str = "SPH", refer
         frames = [_frame(every, pairs, short, long) for long, short, _ in PANELS]
         xmin = min(float(s.r.min()) for s in states)
         xmax = max(float(s.r.max()) for s in states)
-        with writer.saving(fig, str(target), dpi=100):
+        first = [(states[0], particle_label)]
+        for ax, (long, short, label), frame in zip(axes.flat, PANELS, frames):
+            _draw(ax, first, pairs[:1], long, short)
+            ax.set_xlim(xmin, xmax)
+            _set_frame(ax, frame)
+            ax.set_xlabel(xlabel)
+            ax.set_ylabel(label)
+        handles, labels = axes.flat[0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="outside lower center", ncols=2)
+        heading = fig.suptitle("")
+        # frames of one size, each drawn once: no tight bounding box (it measures by drawing, and may vary)
+        with writer.saving(fig, str(target), dpi=100), matplotlib.rc_context({"savefig.bbox": "standard"}):
             for k, state in enumerate(states):
-                for ax, (long, short, label), frame in zip(axes.flat, PANELS, frames):
-                    ax.clear()
-                    _draw(ax, [(state, particle_label)], pairs[k:k + 1] if pairs else [], long, short)
-                    ax.set_xlim(xmin, xmax)
-                    _set_frame(ax, frame)
-                    ax.set_xlabel(xlabel)
-                    ax.set_ylabel(label)
-                for legend in fig.legends:
-                    legend.remove()
-                handles, labels = axes.flat[0].get_legend_handles_labels()
-                fig.legend(handles, labels, loc="outside lower center", ncols=2)
-                fig.suptitle(f"{title}, t = {state.t:g}" if title else f"t = {state.t:g}")
+                for ax, (long, short, _) in zip(axes.flat, PANELS):  # the lines of frame 0, moved
+                    if pairs:
+                        ax.lines[0].set_data(profiles[k].position, getattr(profiles[k], long))
+                    ax.lines[-1].set_data(state.r, getattr(state, short))
+                heading.set_text(f"{title}, t = {state.t:g}" if title else f"t = {state.t:g}")
                 writer.grab_frame()
+                fig.set_layout_engine("none")  # laid out once, at the first frame
     return target
 
 
