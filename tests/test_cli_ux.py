@@ -75,7 +75,7 @@ def test_plot_draws_the_run_against_its_solution(tiny_run, capsys):
         assert image.size[0] > 600 and image.size[1] > 400
 
 
-@pytest.mark.slow  # four frames drawn: 15-20 s on a busy 2-core machine
+@pytest.mark.slow  # four frames drawn: too long for the default suite
 def test_plot_animates_every_snapshot(tiny_run, tmp_path):
     target = tmp_path / "sod.gif"
     assert main(["plot", str(tiny_run), "--animate", str(target)]) == 0
