@@ -255,6 +255,9 @@ def _list_schemes() -> int:
 
 
 def cmd_show_config(args) -> int:
+    from sph1d.stored import refuse_run_file
+
+    refuse_run_file(args.source)
     config = load_config(args.source, nu=args.nu, n=args.n, t_end=args.t_end, overrides=args.set)
     print(to_toml(config, param_docs=parameter_docs(config.problem.name)))
     return 0
