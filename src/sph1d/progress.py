@@ -197,7 +197,7 @@ class StageBar:
         if self.quiet:
             return
         now = time.perf_counter()
-        line = f"sph1d: {self.label}: {stage} ({done}/{total}, {now - self.last:.1f} s, {now - self.started:.0f} s in all)"
+        line = f"sph1d: {self.label}: {stage} [{done}/{total} done, {now - self.last:.1f} s, {now - self.started:.0f} s in all]"
         self.last = now
         if interactive():
             from tqdm import tqdm
