@@ -11,6 +11,7 @@ The public API::
     result = simulation.run()                 # a RunResult: final state, snapshots, balance
     result.final.density, result.snapshots    # arrays, no files
     comparison, profile, l1 = simulation.compare(result.final)   # exact or reference, L1(rho)
+    rows = sph1d.sweep(config, vary={"sph.alpha": [0.5, 1, 2], "n": [500, 1000]})   # a list of records, one per run
 
 A scheme (``sph.scheme``, :mod:`sph1d.schemes`) named in the overrides or in a TOML file sets its
 fields (a field given beside it wins); assigning ``config.sph.scheme`` changes only the name.
@@ -41,6 +42,7 @@ _LAZY = {
     "Comparison": "sph1d.verify.comparison",
     "Profile": "sph1d.verify.comparison",
     "comparison_for": "sph1d.verify.comparison",
+    "sweep": "sph1d.verify.sweep",
 }
 _SUBPACKAGES = ("engine", "exact", "model", "reference", "sph", "verify")
 
@@ -48,6 +50,7 @@ if TYPE_CHECKING:
     from sph1d.engine.simulation import RunInterrupted, RunResult, Simulation, SimulationError, run
     from sph1d.io import read_run
     from sph1d.verify.comparison import Comparison, Profile, comparison_for
+    from sph1d.verify.sweep import sweep
 
 
 def __getattr__(name: str):
@@ -83,5 +86,6 @@ __all__ = [
     "load_config",
     "read_run",
     "run",
+    "sweep",
     "to_toml",
 ]

@@ -5,6 +5,7 @@
     sph1d run PROBLEM_OR_TOML [...]     run; write OUTDIR/<name>.h5, .csv, .png
     sph1d exact PROBLEM --t T [...]     the exact solution as a table
     sph1d converge PROBLEM [...]        L1(rho) and practical orders over resolutions
+    sph1d sweep PROBLEM_OR_TOML --vary KEY=V1,V2,... [...]   a run per combination; DIR/sweep.csv, .png
     sph1d paper [-o DIR]                every figure and table of the paper, and a report
     sph1d reference PROBLEM [...]       the grid reference solution as a table
 
@@ -53,6 +54,12 @@ def _config_args(parser: argparse.ArgumentParser, n_help: str) -> None:
                         help="override a config value (repeatable), e.g. --set sph.alpha=1.5")
 
 
+def _executor_args(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="run on this Dask scheduler (tcp://host:port; default $SPH1D_SCHEDULER, else local processes)")
+    parser.add_argument("--workers", type=_integer, help="local worker processes (default: one per core; 1: in this process)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="sph1d", description="1D planar, cylindrical and spherical gas dynamics by SPH")
     parser.add_argument("--version", action="version", version=f"sph1d {__version__}")
@@ -94,10 +101,23 @@ def build_parser() -> argparse.ArgumentParser:
     conv.add_argument("--grid-schemes", nargs="*", metavar="SCHEME",
                       help="also measure these grid schemes at the same N (no name: all)")
     conv.add_argument("-o", "--outdir", default="out", help="output directory (default: out)")
+    _executor_args(conv)
+
+    sweep = sub.add_parser("sweep", help="run a problem over combinations of config values; write DIR/sweep.csv, .png")
+    sweep.add_argument("source", metavar="PROBLEM_OR_TOML", help="a problem, or a TOML file (with a [sweep] table)")
+    sweep.add_argument("--vary", action="append", default=[], metavar="KEY=V1,V2,...",
+                       help="values of a key (repeatable; n, nu, t_end or section.key; each value a TOML literal)")
+    sweep.add_argument("--zip", action="store_true", help="the lists side by side, not their Cartesian product")
+    _config_args(sweep, "number of particles (unless varied)")
+    sweep.add_argument("-o", "--outdir", default="sweep", help="output directory (default: sweep); a rerun resumes")
+    sweep.add_argument("--no-plot", action="store_true", help="do not draw sweep.png")
+    sweep.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    _executor_args(sweep)
 
     paper = sub.add_parser("paper", help="reproduce every figure and table of Zubov & Lebedev; write report.md/.html")
     paper.add_argument("-o", "--outdir", default="paper", help="output directory (default: paper)")
     paper.add_argument("--scale", type=float, default=1.0, help="multiply every particle count (e.g. 0.1 for a quick look)")
+    _executor_args(paper)
 
     ref = sub.add_parser("reference", help="write the grid reference solution of a problem as a table r,rho,u,p,e")
     ref.add_argument("problem")
@@ -336,7 +356,8 @@ def cmd_converge(args) -> int:
         unknown = [s for s in schemes if s not in SCHEMES]
         if unknown:
             raise ConfigError(f"--grid-schemes: unknown {', '.join(unknown)}; known: {', '.join(SCHEMES)}")
-    result = convergence_study(config, n0=n0, levels=levels, against=args.against, grid_schemes=schemes)
+    result = convergence_study(config, n0=n0, levels=levels, against=args.against, grid_schemes=schemes,
+                               scheduler=args.scheduler, workers=args.workers)
     outdir = Path(args.outdir)
     write_convergence_csv(outdir / "convergence.csv", result)
     from sph1d.plotting import error_figure
@@ -360,12 +381,34 @@ def cmd_paper(args) -> int:
 
     if not 0.0 < args.scale <= 1.0:
         raise ConfigError(f"--scale {args.scale!r} must be in (0, 1]")
-    sections, total = build_report(args.outdir, scale=args.scale)
+    sections, total = build_report(args.outdir, scale=args.scale, scheduler=args.scheduler, workers=args.workers)
     for section in sections:
         print(f"{section.title}  ({section.seconds:.0f} s)")
         for what, paper, ours in section.rows:
             print(f"  {what:<44} paper: {paper:<26} sph1d: {ours}")
     print(f"wrote {Path(args.outdir) / 'report.md'}, {Path(args.outdir) / 'report.html'} in {total:.0f} s")
+    return 0
+
+
+def cmd_sweep(args) -> int:
+    from sph1d.verify.sweep import FIGURE, TABLE, load_sweep, parse_vary, sweep
+
+    config, vary, paired = load_sweep(args.source, nu=args.nu, n=args.n, t_end=args.t_end, overrides=args.set)
+    vary.update(parse_vary(text) for text in args.vary)
+    rows = sweep(config, vary, zip=paired or args.zip, scheduler=args.scheduler, workers=args.workers,
+                 outdir=args.outdir, plot=not args.no_plot, progress=not args.quiet)
+    keys = list(vary)
+    print(f"{config.name}: {len(rows)} runs")
+    print("  " + " ".join(f"{k:>14}" for k in keys) + f" {'L1(rho)':>11} {'energy':>10} {'steps':>7} {'wall s':>7}  status")
+    for row in rows:
+        print("  " + " ".join(f"{str(row[k]):>14}" for k in keys) + f" {row['l1_rho']:>11.4e} {row['energy_imbalance']:>+10.2e}"
+              f" {row['steps']:>7} {row['wall_time']:>7.2f}  {row['status']} {row['message']}".rstrip())
+    outdir = Path(args.outdir)
+    print(f"  wrote {outdir / TABLE}" + ("" if args.no_plot else f", {outdir / FIGURE}") + f", {outdir / 'runs'}/")
+    failed = sum(row["status"] != "complete" for row in rows)
+    if failed:
+        print(f"sph1d: {failed} of {len(rows)} runs failed (their rows say why); a rerun redoes them", file=sys.stderr)
+        return EXIT_RUN_FAILED
     return 0
 
 
@@ -417,8 +460,9 @@ COMMANDS = {
     "converge": cmd_converge,
     "paper": cmd_paper,
     "reference": cmd_reference,
+    "sweep": cmd_sweep,
 }
-COMPILING = ("run", "converge", "paper", "reference")  # the commands that run compiled loops
+COMPILING = ("run", "converge", "paper", "reference", "sweep")  # the commands that run compiled loops
 
 
 if __name__ == "__main__":

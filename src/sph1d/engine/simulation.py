@@ -56,6 +56,9 @@ class SimulationError(RuntimeError):
         self.step = step
         self.last_state = last_state
 
+    def __reduce__(self):  # its keyword arguments travel too (back from a worker process)
+        return _rebuild_error, (type(self), self.args, self.__dict__)
+
 
 class RunInterrupted(SimulationError):
     """A run stopped by SIGINT or SIGTERM (``signal``, its name); ``last_state`` is the state after the
@@ -64,6 +67,14 @@ class RunInterrupted(SimulationError):
     def __init__(self, message: str, *, signal: str, t: float, step: int, last_state: ParticleState):
         super().__init__(message, t=t, step=step, last_state=last_state)
         self.signal = signal
+
+
+def _rebuild_error(kind, args, attributes):
+    """A :class:`SimulationError` (or subclass) back from its pickle."""
+    error = kind.__new__(kind)
+    error.args = args
+    error.__dict__.update(attributes)
+    return error
 
 
 class _StopOnSignal:

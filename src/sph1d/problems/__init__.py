@@ -63,14 +63,8 @@ def load_config(
     Order: the problem's defaults for geometry ``nu`` (or the file's
     ``geometry.nu``), then the file, then ``n``/``t_end``, then ``overrides``.
     """
-    if source.endswith(".toml") or Path(source).suffix or "/" in source:
-        data = read_toml(source)
-        problem_name = data.get("problem", {}).get("name", "custom")
-        file_nu = data.get("geometry", {}).get("nu")
-        base = default_config(problem_name, nu if nu is not None else file_nu if isinstance(file_nu, int) else None)
-        config = update_from_dict(base, data, source)
-        if nu is not None:
-            config.geometry.nu = nu
+    if is_file_name(source):
+        config = config_from_data(read_toml(source), source, nu)
     else:
         config = default_config(source, nu)
     extra = list(overrides)
@@ -80,6 +74,23 @@ def load_config(
         extra.insert(0, f"time.t_end={t_end!r}")
     config = apply_overrides(config, extra)
     check(config)
+    return config
+
+
+def is_file_name(source: str) -> bool:
+    """Whether ``source`` names a TOML file rather than a built-in problem."""
+    return source.endswith(".toml") or bool(Path(source).suffix) or "/" in source
+
+
+def config_from_data(data: dict, source: str, nu: int | None = None) -> Config:
+    """The configuration of a TOML file's contents (not yet validated): the defaults of its problem
+    for geometry ``nu`` (or the file's ``geometry.nu``), then the file."""
+    problem_name = data.get("problem", {}).get("name", "custom")
+    file_nu = data.get("geometry", {}).get("nu")
+    base = default_config(problem_name, nu if nu is not None else file_nu if isinstance(file_nu, int) else None)
+    config = update_from_dict(base, data, source)
+    if nu is not None:
+        config.geometry.nu = nu
     return config
 
 

@@ -4,7 +4,8 @@
 (``scale`` < 1 shrinks every particle count, for a quick look or a test),
 draws the paper's kind of figure, and writes ``report.md`` and ``report.html``
 with, for each problem, the paper's statement and number beside the measured
-one and the command that reproduces it.
+one and the command that reproduces it.  The runs of each problem go side by
+side to one study executor (:mod:`sph1d.verify.executor`).
 """
 
 from __future__ import annotations
@@ -12,13 +13,15 @@ from __future__ import annotations
 import html
 import time
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 
 from sph1d.config import Config, apply_overrides
 from sph1d.problems import load_config
-from sph1d.verify.studies import convergence_study, write_convergence_csv
+from sph1d.verify.executor import make_executor
+from sph1d.verify.studies import convergence_study, warm_up, write_convergence_csv
 
 
 @dataclass
@@ -38,11 +41,11 @@ def _scaled(config: Config, scale: float, n: int | None = None, floor: int = 20)
     return apply_overrides(config, [f"particles.n={max(floor, int(round(n * scale)))}"])
 
 
-def _run(config: Config):
+def run_result(config: Config):
+    """One run of the report (in a worker): its :class:`~sph1d.engine.simulation.RunResult`."""
     from sph1d.engine.simulation import Simulation
 
-    simulation = Simulation(config)
-    return simulation, simulation.run()
+    return Simulation(config).run()
 
 
 def _figure(outdir: Path, name: str, states, references, fields=None, xlabel="r") -> str:
@@ -52,7 +55,8 @@ def _figure(outdir: Path, name: str, states, references, fields=None, xlabel="r"
     return name
 
 
-def blast_section(outdir: Path, scale: float, grid_schemes: tuple[str, ...], overrides=(), levels=None) -> Section:
+def blast_section(outdir: Path, scale: float, grid_schemes: tuple[str, ...], overrides=(), levels=None,
+                  executor=None) -> Section:
     from sph1d.plotting import error_figure
     from sph1d.problems import blast
 
@@ -61,7 +65,8 @@ def blast_section(outdir: Path, scale: float, grid_schemes: tuple[str, ...], ove
     n0, paper_levels = blast.CONVERGENCE
     levels = levels or paper_levels
     n0 = max(20, int(round(n0 * scale)))
-    study = convergence_study(config, n0=n0, levels=levels, against="reference", grid_schemes=grid_schemes)
+    study = convergence_study(config, n0=n0, levels=levels, against="reference", grid_schemes=grid_schemes,
+                              executor=executor)
     write_convergence_csv(outdir / "convergence.csv", study)
     coarse, fine = study.runs[0], study.runs[-1]
     profile = study.profile
@@ -87,16 +92,24 @@ def blast_section(outdir: Path, scale: float, grid_schemes: tuple[str, ...], ove
 
 
 def profile_section(title, problem, outdir, scale, *, nu=None, sizes=None, times=None, fields=None,
-                    statements=(), figure="", floor=20, overrides=()) -> Section:
+                    statements=(), figure="", floor=20, overrides=(), executor=None) -> Section:
     """Runs of one problem at several sizes (or snapshots at several times) against its solution."""
+    from sph1d.engine.simulation import Simulation
+
     base = load_config(problem, nu=nu, overrides=list(overrides))
     command = f"sph1d run {problem}" + (f" --nu {nu}" if nu is not None else "")
     section = Section(title, command)
     states, references = [], []
     results = []
-    for n in sizes or [base.particles.n]:
-        config = _scaled(base, scale, n, floor)
-        simulation, result = _run(config)
+    configs = [_scaled(base, scale, n, floor) for n in sizes or [base.particles.n]]
+    if executor is None:
+        runs = [run_result(config) for config in configs]
+    else:  # side by side, each run takes one thread (unless told otherwise)
+        shared = executor.workers > 1 and len(configs) > 1
+        side_by_side = [apply_overrides(c, ["engine.threads=1"]) if shared and c.engine.threads == 0 else c for c in configs]
+        runs = executor.map(run_result, side_by_side[::-1], label=problem)[::-1]  # the longest first
+    for n, config, result in zip(sizes or [base.particles.n], configs, runs):
+        simulation = Simulation(config)
         results.append((config, simulation, result))
         wanted = times or [config.time.t_end]
         for t in wanted:
@@ -123,17 +136,26 @@ def _shock_position(state, threshold):
 
 
 def build_report(outdir: str | Path, *, scale: float = 1.0, grid_schemes=("godunov", "muscl", "ppm", "lagrange2"),
-                 overrides: dict[str, list[str]] | None = None, levels: int | None = None, sedov_floor: int = 2000):
+                 overrides: dict[str, list[str]] | None = None, levels: int | None = None, sedov_floor: int = 2000,
+                 scheduler: str | None = None, workers: int | None = None, progress: bool = True):
     """Run everything and write the report; returns (sections, seconds).
 
     ``overrides`` maps a problem name to config overrides (for a quick or a
     different study); ``levels`` shortens the convergence study; the point
     explosion keeps at least ``sedov_floor`` particles (10 in the hot ball
-    for the paper's set-up: fewer do not resolve the explosion).
+    for the paper's set-up: fewer do not resolve the explosion).  The runs go
+    to the executor of ``scheduler`` and ``workers``
+    (:func:`~sph1d.verify.executor.make_executor`).
     """
     overrides = overrides or {}
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
+    warm = partial(warm_up, load_config("blast", overrides=list(overrides.get("blast", ()))))
+    with make_executor(scheduler, workers, warm=warm, progress=progress) as executor:
+        return _build_report(outdir, scale, grid_schemes, overrides, levels, sedov_floor, executor)
+
+
+def _build_report(outdir, scale, grid_schemes, overrides, levels, sedov_floor, executor):
     started = time.perf_counter()
     sections = []
 
@@ -143,9 +165,9 @@ def build_report(outdir: str | Path, *, scale: float = 1.0, grid_schemes=("godun
         section.seconds = time.perf_counter() - t0
         sections.append(section)
 
-    timed(lambda: blast_section(outdir, scale, tuple(grid_schemes), overrides.get("blast", ()), levels))
+    timed(lambda: blast_section(outdir, scale, tuple(grid_schemes), overrides.get("blast", ()), levels, executor))
     timed(lambda: profile_section("Spherical Riemann problem (Fig. 3)", "sod", outdir, scale, nu=2,
-                                  figure="fig3_sod_spherical.png", overrides=overrides.get("sod", ())))
+                                  figure="fig3_sod_spherical.png", overrides=overrides.get("sod", ()), executor=executor))
 
     def sedov_energy(results):
         result = results[-1][2]
@@ -158,7 +180,8 @@ def build_report(outdir: str | Path, *, scale: float = 1.0, grid_schemes=("godun
                 f"{_shock_position(result.final, 1.5):.3f} (exact {exact:.3f})")
 
     timed(lambda: profile_section("Point explosion (Fig. 4)", "sedov", outdir, scale, statements=(sedov_energy, sedov_shock),
-                                  figure="fig4_sedov.png", floor=sedov_floor, overrides=overrides.get("sedov", ())))
+                                  figure="fig4_sedov.png", floor=sedov_floor, overrides=overrides.get("sedov", ()),
+                                  executor=executor))
 
     def noh_shock(results):
         cells = []
@@ -169,7 +192,7 @@ def build_report(outdir: str | Path, *, scale: float = 1.0, grid_schemes=("godun
 
     timed(lambda: profile_section("Noh's problem (Fig. 5)", "noh", outdir, scale, sizes=[500, 2500],
                                   fields=("velocity", "density"), statements=(noh_shock,), figure="fig5_noh.png",
-                                  overrides=overrides.get("noh", ())))
+                                  overrides=overrides.get("noh", ()), executor=executor))
 
     def guderley_times(results):
         config, simulation, result = results[-1]
@@ -182,10 +205,10 @@ def build_report(outdir: str | Path, *, scale: float = 1.0, grid_schemes=("godun
 
     timed(lambda: profile_section("Adiabatic converging shock (Fig. 6, 7)", "guderley", outdir, scale,
                                   times=[0.5, 0.7], fields=("velocity", "density"), statements=(guderley_times,),
-                                  figure="fig6_7_guderley.png", overrides=overrides.get("guderley", ())))
+                                  figure="fig6_7_guderley.png", overrides=overrides.get("guderley", ()), executor=executor))
     timed(lambda: profile_section("Homothermal converging shock (Fig. 8)", "homothermal", outdir, scale,
                                   times=[-0.1, -0.02, -0.0008], fields=("velocity", "density"),
-                                  figure="fig8_homothermal.png", overrides=overrides.get("homothermal", ())))
+                                  figure="fig8_homothermal.png", overrides=overrides.get("homothermal", ()), executor=executor))
     total = time.perf_counter() - started
     write_markdown(outdir / "report.md", sections, total, scale)
     write_html(outdir / "report.html", sections, total, scale)

@@ -4,7 +4,8 @@ Each SPH solution is interpolated onto the reference grid with the paper's
 smooth approximation <f(x)>, the L1 norm of the density error is taken over
 that grid, and the practical order between successive resolutions is
 alpha_k = log2(e_k / e_{k+1}) (Zubov & Lebedev, eq. 6).  The runs are
-independent and go to a process pool, one per core.  The grid schemes of
+independent and go to the study executor (:mod:`sph1d.verify.executor`:
+local worker processes, one per core, or a Dask cluster).  The grid schemes of
 :mod:`sph1d.reference` can be measured against the same reference at the
 same N (cells), for the paper's error-versus-h chart.
 """
@@ -13,16 +14,18 @@ from __future__ import annotations
 
 import csv
 import os
-from concurrent.futures import ProcessPoolExecutor
+from contextlib import nullcontext
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from sph1d.jit_cache import nothing_compiled
+from functools import partial
+
 from sph1d.verify.analysis import l1_norm, practical_orders, smoothed
 from sph1d.verify.comparison import ExactComparison, Profile, ReferenceComparison, comparison_for
 from sph1d.config import Config, ConfigError, apply_overrides
+from sph1d.verify.executor import make_executor
 from sph1d.state import ParticleState
 
 
@@ -79,6 +82,17 @@ def run_one(config: Config) -> RunSummary:
                       result.balance.energy_imbalance, ends)
 
 
+def warm_up(config: Config) -> None:
+    """A tiny run of ``config`` (a few hundredths of its time, more than one chunk of block steps) that
+    loads or compiles the numba code its runs use: a worker's warm-up."""
+    g = config.time
+    n = max(min(config.particles.n, 100), 3 * g.block_size if g.stepping == "block" else 0)
+    t_end = g.t_start + 0.02 * (g.t_end - g.t_start)
+    tiny = apply_overrides(config, [f"particles.n={n}", f"time.t_end={t_end!r}", "time.outputs=[]",
+                                    "problem.compare=none"])
+    run_one(tiny)
+
+
 def _reference(config: Config, against: str, finest: int):
     """The exact or high-resolution grid reference at the end time."""
     from sph1d.engine.simulation import Simulation
@@ -99,18 +113,23 @@ def _reference(config: Config, against: str, finest: int):
 
 
 def convergence_study(config: Config, *, n0: int, levels: int, against: str = "auto",
-                      grid_schemes: tuple[str, ...] = (), workers: int | None = None) -> ConvergenceResult:
-    """Run ``config`` at N_k = n0 2^(k-1) and measure L1(rho) against one reference."""
+                      grid_schemes: tuple[str, ...] = (), workers: int | None = None,
+                      scheduler: str | None = None, executor=None, progress: bool = True) -> ConvergenceResult:
+    """Run ``config`` at N_k = n0 2^(k-1) and measure L1(rho) against one reference.
+
+    The runs go to ``executor`` if given, else to one made by
+    :func:`~sph1d.verify.executor.make_executor` from ``scheduler`` and ``workers``
+    (by default local worker processes, no more than the levels).
+    """
     ns = resolutions(n0, levels)
-    cold = nothing_compiled()  # before the reference compiles anything
-    comparison, profile = _reference(config, against, ns[-1])
-    workers = workers or min(len(ns), os.cpu_count() or 1)
-    configs = level_configs(config, ns, workers)
-    # with nothing compiled yet, the two smallest runs compile here once instead of in every worker
-    # (the smallest alone may be a single chunk of block steps, which leaves functions uncompiled)
-    first = [run_one(c) for c in configs[:2]] if cold else []
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        runs = first + list(pool.map(run_one, configs[len(first):][::-1]))[::-1]  # the longest first
+    own = executor is None
+    if own:  # before the reference compiles anything: an empty cache is then compiled once, here
+        executor = make_executor(scheduler, workers or min(len(ns), os.cpu_count() or 1), warm=partial(warm_up, config),
+                                 progress=progress)
+    with executor if own else nullcontext(executor):
+        comparison, profile = _reference(config, against, ns[-1])
+        configs = level_configs(config, ns, executor.workers)
+        runs = executor.map(run_one, configs[::-1], label=f"{config.name} levels")[::-1]  # the longest first
     errors = [density_error(run.final, profile, config, run.ends) for run in runs]
     width = config.geometry.r_max - config.geometry.r_min
     result = ConvergenceResult(
