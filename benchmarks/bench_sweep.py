@@ -34,7 +34,8 @@ def timed(make):
 def sweep_table(ns, workers, root: Path) -> None:
     config = sph1d.load_config("blast")
     vary = {"sph.alpha": [0.5, 1.0, 2.0], "sph.beta": [1.0, 2.0, 4.0], "particles.n": ns}
-    warm_up(config)  # this process loads the compiled code once, outside the timings
+    warm_up(config)  # outside the timings: this process loads the compiled code, the reference is computed
+    sph1d.Simulation(config).comparison().profiles([config.time.t_end])
     serial, t_serial = timed(lambda: sph1d.sweep(config, vary, workers=1, outdir=root / "serial", progress=False))
     local, t_local = timed(lambda: sph1d.sweep(config, vary, workers=workers, outdir=root / "local", progress=False))
     _, t_resumed = timed(lambda: sph1d.sweep(config, vary, workers=workers, outdir=root / "local", progress=False))

@@ -3,6 +3,9 @@
 import csv
 import os
 import signal
+import socket
+import subprocess
+import sys
 import threading
 import time
 
@@ -13,12 +16,51 @@ import sph1d
 from sph1d.cli import main
 from sph1d.io import read_run
 from sph1d.verify.executor import DaskExecutor, InlineExecutor, LocalExecutor, make_executor
-from sph1d.verify.studies import run_one
+from sph1d.verify.studies import run_one, warm_up
 from sph1d.verify.sweep import parse_vary, plan, read_sweep_table, run_key
 
 SOD = ["--t-end", "0.05"]
 VARY = {"particles.n": [60, 120], "sph.alpha": [0.5, 1.0]}
 RESULTS = ("l1_rho", "mass_change", "energy_imbalance", "steps")
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    """A real Dask scheduler and two single-threaded workers (``dask scheduler``, ``dask worker``, no nanny)
+    on 127.0.0.1, in processes of their own with this session's environment (its numba cache among it).
+    The workers start loading the compiled code at once, while the tests that do not need them run."""
+    distributed = pytest.importorskip("distributed")
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    address = f"tcp://127.0.0.1:{port}"
+    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL, "env": dict(os.environ)}
+    processes = [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                                   "--port", str(port), "--no-dashboard"], **quiet)]
+    try:
+        processes += [subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address, "--nthreads", "1",
+                                        "--no-nanny", "--no-dashboard", "--host", "127.0.0.1"], **quiet) for _ in range(2)]
+        with distributed.Client(address, timeout=120) as client:
+            client.wait_for_workers(2, timeout=120)
+            loading = [client.submit(warm_up, small_sod(), workers=[worker], pure=False)
+                       for worker in client.scheduler_info()["workers"]]
+            yield address, client
+            del loading
+    finally:
+        for process in processes[::-1]:
+            process.terminate()
+        for process in processes:
+            process.wait(timeout=30)
+
+
+def test_executor_choice(monkeypatch, cluster):  # first: it starts the cluster
+    assert isinstance(make_executor(workers=1), InlineExecutor)
+    assert isinstance(make_executor(workers=2), LocalExecutor)
+    monkeypatch.setenv("SPH1D_SCHEDULER", cluster[0])
+    with make_executor() as executor:
+        assert isinstance(executor, DaskExecutor) and executor.workers == 2
+    with pytest.raises(sph1d.ConfigError, match="at least 1 worker"):
+        make_executor(workers=0)
 
 
 def small_sod(**changes):
@@ -123,6 +165,9 @@ def test_resume_skips_complete_rows_and_redoes_failed_and_missing(local_sweep, t
     for k in (1, 2):  # run again: the same numbers, a new file
         assert [again[k][name] for name in RESULTS] == [rows[k][name] for name in RESULTS]
         assert (outdir / rows[k]["h5"]).stat().st_mtime_ns != before[rows[k]["key"]]
+    chart = (outdir / "sweep.png").stat().st_mtime_ns
+    assert sph1d.sweep(small_sod(), VARY, outdir=outdir, workers=1, progress=False) == records  # nothing left to run
+    assert read_csv(outdir / "sweep.csv") == again and (outdir / "sweep.png").stat().st_mtime_ns == chart
 
 
 def test_a_failed_run_is_a_row_with_its_message(tmp_path):
@@ -141,41 +186,23 @@ def final_arrays(summary):
     return np.concatenate([f.r, f.rho, f.u, f.e, f.h, [summary.steps]])
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    """A real Dask scheduler and two single-threaded worker processes on 127.0.0.1."""
-    distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                  dashboard_address=None, silence_logs=40) as local:
-        with distributed.Client(local.scheduler_address) as client:
-            yield local, client
 
 
 def test_same_numbers_in_process_in_a_pool_and_on_dask(cluster):
-    local, _ = cluster
+    address, _ = cluster
     configs = [small_sod(**{"sph.alpha": 0.5}), small_sod(**{"particles.n": 90})]
     alone = [final_arrays(run_one(c)) for c in configs]
-    with InlineExecutor() as inline, LocalExecutor(2) as pool, DaskExecutor(local.scheduler_address) as dask:
+    with InlineExecutor() as inline, LocalExecutor(2) as pool, DaskExecutor(address) as dask:
         for executor in (inline, pool, dask):
             for got, expected in zip(executor.map(run_one, configs), alone):
                 assert np.array_equal(final_arrays(got), expected), executor.name
 
 
-def test_executor_choice(monkeypatch, cluster):
-    assert isinstance(make_executor(workers=1), InlineExecutor)
-    assert isinstance(make_executor(workers=2), LocalExecutor)
-    monkeypatch.setenv("SPH1D_SCHEDULER", cluster[0].scheduler_address)
-    with make_executor() as executor:
-        assert isinstance(executor, DaskExecutor) and executor.workers == 2
-    with pytest.raises(sph1d.ConfigError, match="at least 1 worker"):
-        make_executor(workers=0)
-
-
 def test_sweep_through_the_scheduler_gives_the_local_rows(cluster, local_sweep, tmp_path):
-    local, _ = cluster
+    address, _ = cluster
     outdir = tmp_path / "sweep"
     assert main(["sweep", "sod", "--vary", "n=60,120", "--vary", "sph.alpha=0.5,1.0", *SOD, "-o", str(outdir),
-                 "--scheduler", local.scheduler_address, "-q", "--no-plot"]) == 0
+                 "--scheduler", address, "-q", "--no-plot"]) == 0
     rows = read_csv(outdir / "sweep.csv")
     expected = local_sweep[1]
     assert [r["key"] for r in rows] == [r["key"] for r in expected]
@@ -185,10 +212,11 @@ def test_sweep_through_the_scheduler_gives_the_local_rows(cluster, local_sweep, 
 
 
 def test_a_worker_killed_during_a_sweep_loses_only_its_run(cluster, tmp_path):
-    """SIGKILL to the worker process running a run: the scheduler gives that run to another worker."""
-    local, client = cluster
-    config = sph1d.load_config("sod", n=300, t_end=0.2)
-    vary = {"sph.alpha": [0.5, 0.75, 1.0, 1.25, 1.5, 2.0]}
+    """SIGKILL to the worker process running a run: the scheduler gives that run to the other worker.
+    (The last test of the cluster: one worker is left.)"""
+    address, client = cluster
+    config = sph1d.load_config("sod", n=150, t_end=0.1)
+    vary = {"sph.alpha": [0.5, 1.0, 1.5, 2.0]}
     pids = client.run(os.getpid)
     killed = []
 
@@ -204,11 +232,11 @@ def test_a_worker_killed_during_a_sweep_loses_only_its_run(cluster, tmp_path):
     killer = threading.Thread(target=kill_a_busy_worker)
     killer.start()
     try:
-        rows = sph1d.sweep(config, vary, scheduler=local.scheduler_address, outdir=tmp_path, plot=False, progress=False)
+        rows = sph1d.sweep(config, vary, scheduler=address, outdir=tmp_path, plot=False, progress=False)
     finally:
         killer.join()
-    assert killed
-    assert [r["status"] for r in rows] == ["complete"] * 6
+    assert killed and killed[0] not in client.scheduler_info()["workers"]
+    assert [r["status"] for r in rows] == ["complete"] * 4
     expected = sph1d.sweep(config, vary, workers=1, progress=False)
     for got, want in zip(rows, expected):
         assert [got[name] for name in RESULTS] == [want[name] for name in RESULTS]

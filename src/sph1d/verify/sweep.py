@@ -260,8 +260,9 @@ def sweep(config: Config | str, vary: dict[str, list] | None = None, *, zip: boo
                     write_table(directory / TABLE, _records(runs, rows), keys)
     records = _records(runs, rows)
     if directory is not None:
+        unchanged = not todo and list(earlier) == [run.key for run in runs] and (directory / FIGURE).exists()
         write_table(directory / TABLE, records, keys)
-        if plot:
+        if plot and not unchanged:  # a resumed sweep with nothing to run keeps its chart
             sweep_figure(records, keys, title=config.name).savefig(directory / FIGURE)
     return records
 
