@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import tempfile
 import time
 from pathlib import Path
@@ -31,25 +32,38 @@ def timed(make):
     return value, time.perf_counter() - started
 
 
+def cpu_seconds() -> float:
+    """CPU time of this process and of its ended children (the local pool's workers once it is shut down)."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
 def sweep_table(ns, workers, root: Path) -> None:
     config = sph1d.load_config("blast")
     vary = {"sph.alpha": [0.5, 1.0, 2.0], "sph.beta": [1.0, 2.0, 4.0], "particles.n": ns}
     warm_up(config)  # outside the timings: this process loads the compiled code, the reference is computed
     sph1d.Simulation(config).comparison().profiles([config.time.t_end])
+    cpu = [cpu_seconds()]
     serial, t_serial = timed(lambda: sph1d.sweep(config, vary, workers=1, outdir=root / "serial", progress=False))
+    cpu.append(cpu_seconds())
     local, t_local = timed(lambda: sph1d.sweep(config, vary, workers=workers, outdir=root / "local", progress=False))
+    cpu.append(cpu_seconds())
     _, t_resumed = timed(lambda: sph1d.sweep(config, vary, workers=workers, outdir=root / "local", progress=False))
+    cpu.append(cpu_seconds())
+    cpu = [b - a for a, b in zip(cpu, cpu[1:])]
     same = all(a[k] == b[k] for a, b in zip(serial, local) for k in ("l1_rho", "steps", "energy_imbalance"))
     failed = sum(row["status"] != "complete" for row in local)
     run_seconds = sum(row["wall_time"] for row in serial)
     print(f"blast sweep: {len(serial)} runs (N = {', '.join(map(str, ns))}), {failed} failed, "
           f"the same numbers one after another and side by side: {same}")
-    print(f"| {'executor':<38} | {'wall s':>7} | {'ratio':>6} |")
-    print(f"|{'-' * 40}|{'-' * 9}|{'-' * 8}|")
-    print(f"| {'this process, one after another':<38} | {t_serial:7.1f} | {1.0:6.2f} |")
-    print(f"| {f'local worker processes ({workers})':<38} | {t_local:7.1f} | {t_serial / t_local:6.2f} |")
-    print(f"| {'resumed, every row complete':<38} | {t_resumed:7.2f} | {t_serial / t_resumed:6.0f} |")
-    print(f"(the runs' own loops: {run_seconds:.1f} s of the {t_serial:.1f} s one after another)")
+    print(f"| {'executor':<38} | {'wall s':>7} | {'ratio':>6} | {'CPU s':>7} |")
+    print(f"|{'-' * 40}|{'-' * 9}|{'-' * 8}|{'-' * 9}|")
+    print(f"| {'this process, one after another':<38} | {t_serial:7.1f} | {1.0:6.2f} | {cpu[0]:7.1f} |")
+    print(f"| {f'local worker processes ({workers})':<38} | {t_local:7.1f} | {t_serial / t_local:6.2f} | {cpu[1]:7.1f} |")
+    print(f"| {'resumed, every row complete':<38} | {t_resumed:7.2f} | {t_serial / t_resumed:6.0f} | {cpu[2]:7.2f} |")
+    print(f"(the runs' own loops: {run_seconds:.1f} s of the {t_serial:.1f} s one after another; ratio: wall time "
+          "one after another / wall time; CPU: this process and its workers)")
+    print(f"load average at the end: {', '.join(f'{x:.1f}' for x in os.getloadavg())} on {os.cpu_count()} cores")
 
 
 def overhead_table(count: int, workers: int) -> None:
@@ -74,6 +88,7 @@ def overhead_table(count: int, workers: int) -> None:
         print(f"| {name:<16} | {seconds:7.2f} | {1e3 * seconds / count:10.1f} | {loops:11.2f} |")
     pool, dask = rows[1][1], rows[2][1]
     print(f"Dask against the local pool: {1e3 * (dask - pool) / count:+.1f} ms per run of wall time")
+    print(f"load average at the end: {', '.join(f'{x:.1f}' for x in os.getloadavg())} on {os.cpu_count()} cores")
 
 
 def main() -> None:

@@ -201,6 +201,9 @@ class LocalExecutor(Executor):
         return self._pool
 
     def _outcomes(self, fn, items):
+        if len(items) == 1:  # nothing goes beside it: here, where its code is loaded, not in a worker that loads it again
+            yield from InlineExecutor(progress=False)._outcomes(fn, items)
+            return
         waiting = dict(enumerate(items))
         attempts = dict.fromkeys(waiting, 0)
         while waiting:
