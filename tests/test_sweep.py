@@ -50,7 +50,11 @@ def cluster():
         for process in processes[::-1]:
             process.terminate()
         for process in processes:
-            process.wait(timeout=30)
+            try:
+                process.wait(timeout=30)
+            except subprocess.TimeoutExpired:  # a loaded machine: no clean exit in time
+                process.kill()
+                process.wait()
 
 
 def test_executor_choice(monkeypatch, cluster):  # first: it starts the cluster
