@@ -46,15 +46,11 @@ def cluster():
                        for worker in client.scheduler_info()["workers"]]
             yield address, client
             del loading
-    finally:
-        for process in processes[::-1]:
-            process.terminate()
+    finally:  # nothing of theirs to keep: SIGKILL (a graceful close of a cluster that lost a worker takes long)
         for process in processes:
-            try:
-                process.wait(timeout=30)
-            except subprocess.TimeoutExpired:  # a loaded machine: no clean exit in time
-                process.kill()
-                process.wait()
+            process.kill()
+        for process in processes:
+            process.wait()
 
 
 def test_executor_choice(monkeypatch, cluster):  # first: it starts the cluster
