@@ -240,3 +240,14 @@ def test_a_worker_killed_during_a_sweep_loses_only_its_run(cluster, tmp_path):
     expected = sph1d.sweep(config, vary, workers=1, progress=False)
     for got, want in zip(rows, expected):
         assert [got[name] for name in RESULTS] == [want[name] for name in RESULTS]
+
+
+def test_run_errors_travel_back_from_a_worker_with_their_fields():
+    import pickle
+
+    from sph1d.engine.simulation import RunInterrupted, SimulationError
+
+    error = pickle.loads(pickle.dumps(SimulationError("time step collapsed", t=0.25, step=7)))
+    assert type(error) is SimulationError and str(error) == "time step collapsed" and (error.t, error.step) == (0.25, 7)
+    stop = pickle.loads(pickle.dumps(RunInterrupted("stopped", signal="SIGTERM", t=0.5, step=3, last_state=None)))
+    assert type(stop) is RunInterrupted and (stop.signal, stop.t, stop.step) == ("SIGTERM", 0.5, 3)
