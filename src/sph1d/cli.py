@@ -5,6 +5,7 @@
     sph1d run PROBLEM_OR_TOML [...]     run; write OUTDIR/<name>.h5, .csv, .png
     sph1d exact PROBLEM --t T [...]     the exact solution as a table
     sph1d converge PROBLEM [...]        L1(rho) and practical orders over resolutions
+    sph1d sweep PROBLEM_OR_TOML --vary KEY=V1,V2,... [...]   a run per combination; DIR/sweep.csv, .png
     sph1d paper [-o DIR]                every figure and table of the paper, and a report
     sph1d reference PROBLEM [...]       the grid reference solution as a table
     sph1d info FILE.h5                  what a run's file holds: problem, config, snapshots, status, balance
@@ -91,6 +92,9 @@ EXAMPLES = {
   sph1d converge sod --n0 100 --levels 4
   sph1d converge blast --grid-schemes         the paper's study, with the grid schemes""",
     "paper": "examples:\n  sph1d paper --scale 0.1 -o quick     a quick look\n  sph1d paper -o paper",
+    "sweep": """examples:
+  sph1d sweep blast --vary sph.alpha=0.5,1,2 --vary n=500,1000 -o alpha_sweep
+  sph1d sweep examples/blast_sweep.toml --scheduler tcp://127.0.0.1:8786""",
     "reference": """examples:
   sph1d reference sod --nu 2 -n 4000 -o ref.csv
   sph1d reference blast --scheme ppm > ppm.csv""",
@@ -100,6 +104,12 @@ EXAMPLES = {
   sph1d plot out/sod.h5 --time 0.1 -o early.png
   sph1d plot out/sod.h5 --animate sod.gif      every snapshot (.gif, or .mp4 with ffmpeg)""",
 }
+
+
+def _executor_args(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="run on this Dask scheduler (tcp://host:port; default $SPH1D_SCHEDULER, else local processes)")
+    parser.add_argument("--workers", type=_integer, help="local worker processes (default: one per core; 1: in this process)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -147,10 +157,23 @@ def build_parser() -> argparse.ArgumentParser:
     conv.add_argument("--grid-schemes", nargs="*", metavar="SCHEME",
                       help="also measure these grid schemes at the same N (no name: all)")
     conv.add_argument("-o", "--outdir", default="out", help="output directory (default: out)")
+    _executor_args(conv)
+
+    sweep = sub.add_parser("sweep", help="run a problem over combinations of config values; write DIR/sweep.csv, .png")
+    sweep.add_argument("source", metavar="PROBLEM_OR_TOML", help="a problem, or a TOML file (with a [sweep] table)")
+    sweep.add_argument("--vary", action="append", default=[], metavar="KEY=V1,V2,...",
+                       help="values of a key (repeatable; n, nu, t_end or section.key; each value a TOML literal)")
+    sweep.add_argument("--zip", action="store_true", help="the lists side by side, not their Cartesian product")
+    _config_args(sweep, "number of particles (unless varied)")
+    sweep.add_argument("-o", "--outdir", default="sweep", help="output directory (default: sweep); a rerun resumes")
+    sweep.add_argument("--no-plot", action="store_true", help="do not draw sweep.png")
+    sweep.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
+    _executor_args(sweep)
 
     paper = sub.add_parser("paper", help="reproduce every figure and table of Zubov & Lebedev; write report.md/.html")
     paper.add_argument("-o", "--outdir", default="paper", help="output directory (default: paper)")
     paper.add_argument("--scale", type=float, default=1.0, help="multiply every particle count (e.g. 0.1 for a quick look)")
+    _executor_args(paper)
 
     ref = sub.add_parser("reference", help="write the grid reference solution of a problem as a table r,rho,u,p,e")
     ref.add_argument("problem", metavar="PROBLEM_OR_TOML", help="a built-in problem or a TOML file")
@@ -446,7 +469,7 @@ def cmd_converge(args) -> int:
     progress = StageBar(f"converge {config.name}")
     try:
         result = convergence_study(config, n0=n0, levels=levels, against=args.against, grid_schemes=schemes,
-                                   progress=progress)
+                                   scheduler=args.scheduler, workers=args.workers, progress=False, stages=progress)
     finally:
         progress.close()
     outdir = Path(args.outdir)
@@ -486,7 +509,8 @@ def cmd_paper(args) -> int:
 
     progress = StageBar("paper")
     try:
-        sections, total = build_report(args.outdir, scale=args.scale, progress=progress)
+        sections, total = build_report(args.outdir, scale=args.scale, scheduler=args.scheduler, workers=args.workers,
+                                       progress=False, stages=progress)
     finally:
         progress.close()
     for section in sections:
@@ -494,6 +518,28 @@ def cmd_paper(args) -> int:
         for what, paper, ours in section.rows:
             print(f"  {what:<44} paper: {paper:<26} sph1d: {ours}")
     print(f"wrote {Path(args.outdir) / 'report.md'}, {Path(args.outdir) / 'report.html'} in {total:.0f} s")
+    return 0
+
+
+def cmd_sweep(args) -> int:
+    from sph1d.verify.sweep import FIGURE, TABLE, load_sweep, parse_vary, sweep
+
+    config, vary, paired = load_sweep(args.source, nu=args.nu, n=args.n, t_end=args.t_end, overrides=args.set)
+    vary.update(parse_vary(text) for text in args.vary)
+    rows = sweep(config, vary, zip=paired or args.zip, scheduler=args.scheduler, workers=args.workers,
+                 outdir=args.outdir, plot=not args.no_plot, progress=not args.quiet)
+    keys = list(vary)
+    print(f"{config.name}: {len(rows)} runs")
+    print("  " + " ".join(f"{k:>14}" for k in keys) + f" {'L1(rho)':>11} {'energy':>10} {'steps':>7} {'wall s':>7}  status")
+    for row in rows:
+        print("  " + " ".join(f"{str(row[k]):>14}" for k in keys) + f" {row['l1_rho']:>11.4e} {row['energy_imbalance']:>+10.2e}"
+              f" {row['steps']:>7} {row['wall_time']:>7.2f}  {row['status']} {row['message']}".rstrip())
+    outdir = Path(args.outdir)
+    print(f"  wrote {outdir / TABLE}" + ("" if args.no_plot else f", {outdir / FIGURE}") + f", {outdir / 'runs'}/")
+    failed = sum(row["status"] != "complete" for row in rows)
+    if failed:
+        print(f"sph1d: {failed} of {len(rows)} runs failed (their rows say why); a rerun redoes them", file=sys.stderr)
+        return EXIT_RUN_FAILED
     return 0
 
 
@@ -565,8 +611,9 @@ COMMANDS = {
     "reference": cmd_reference,
     "info": cmd_info,
     "plot": cmd_plot,
+    "sweep": cmd_sweep,
 }
-COMPILING = ("run", "converge", "paper", "reference")  # the commands that run compiled loops
+COMPILING = ("run", "converge", "paper", "reference", "sweep")  # the commands that run compiled loops
 
 
 if __name__ == "__main__":

@@ -4,7 +4,8 @@ Each SPH solution is interpolated onto the reference grid with the paper's
 smooth approximation <f(x)>, the L1 norm of the density error is taken over
 that grid, and the practical order between successive resolutions is
 alpha_k = log2(e_k / e_{k+1}) (Zubov & Lebedev, eq. 6).  The runs are
-independent and go to a process pool, one per core.  The grid schemes of
+independent and go to the study executor (:mod:`sph1d.verify.executor`:
+local worker processes, one per core, or a Dask cluster).  The grid schemes of
 :mod:`sph1d.reference` can be measured against the same reference at the
 same N (cells), for the paper's error-versus-h chart.
 """
@@ -13,17 +14,19 @@ from __future__ import annotations
 
 import csv
 import os
-from concurrent.futures import ProcessPoolExecutor
+from contextlib import nullcontext
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
-from sph1d.jit_cache import nothing_compiled
+from functools import partial
+
 from sph1d.verify.analysis import l1_norm, practical_orders, smoothed
 from sph1d.verify.comparison import ExactComparison, Profile, ReferenceComparison, comparison_for
 from sph1d.config import Config, ConfigError, apply_overrides
+from sph1d.verify.executor import make_executor
 from sph1d.state import ParticleState
 
 
@@ -80,6 +83,17 @@ def run_one(config: Config) -> RunSummary:
                       result.balance.energy_imbalance, ends)
 
 
+def warm_up(config: Config) -> None:
+    """A tiny run of ``config`` (a few hundredths of its time, more than one chunk of block steps) that
+    loads or compiles the numba code its runs use: a worker's warm-up."""
+    g = config.time
+    n = max(min(config.particles.n, 100), 3 * g.block_size if g.stepping == "block" else 0)
+    t_end = g.t_start + 0.02 * (g.t_end - g.t_start)
+    tiny = apply_overrides(config, [f"particles.n={n}", f"time.t_end={t_end!r}", "time.outputs=[]",
+                                    "problem.compare=none"])
+    run_one(tiny)
+
+
 def _reference(config: Config, against: str, finest: int):
     """The exact or high-resolution grid reference at the end time."""
     from sph1d.engine.simulation import Simulation
@@ -101,11 +115,15 @@ def _reference(config: Config, against: str, finest: int):
 
 def convergence_study(config: Config, *, n0: int, levels: int, against: str = "auto",
                       grid_schemes: tuple[str, ...] = (), workers: int | None = None,
-                      progress: Callable[[str, int, int], None] | None = None) -> ConvergenceResult:
+                      scheduler: str | None = None, executor=None, progress: bool = True,
+                      stages: Callable[[str, int, int], None] | None = None) -> ConvergenceResult:
     """Run ``config`` at N_k = n0 2^(k-1) and measure L1(rho) against one reference.
 
-    ``progress(stage, done, total)`` is called as each part ends (the
-    reference, each level, each grid scheme) and before the reference, for a progress bar.
+    The runs go to ``executor`` if given, else to one made by
+    :func:`~sph1d.verify.executor.make_executor` from ``scheduler`` and ``workers``
+    (by default local worker processes, no more than the levels; ``progress``:
+    its bar).  ``stages(stage, done, total)`` is called before the reference
+    and as each part ends (the reference, each level, each grid scheme).
     """
     ns = resolutions(n0, levels)
     total = 1 + len(ns) + len(grid_schemes)
@@ -113,28 +131,24 @@ def convergence_study(config: Config, *, n0: int, levels: int, against: str = "a
 
     def ended(stage: str) -> None:
         done[0] += 1
-        if progress is not None:
-            progress(stage, done[0], total)
+        if stages is not None:
+            stages(stage, done[0], total)
 
-    cold = nothing_compiled()  # before the reference compiles anything
-    if progress is not None:
-        progress("the reference solution, under way", 0, total)
-    comparison, profile = _reference(config, against, ns[-1])
-    ended(f"the {comparison.label}")
-    workers = workers or min(len(ns), os.cpu_count() or 1)
-    configs = level_configs(config, ns, workers)
-    # with nothing compiled yet, the two smallest runs compile here once instead of in every worker
-    # (the smallest alone may be a single chunk of block steps, which leaves functions uncompiled)
-    first = []
-    for c in configs[:2] if cold else []:
-        first.append(run_one(c))
-        ended(f"N = {c.particles.n}")
-    later = []
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        for run in pool.map(run_one, configs[len(first):][::-1]):  # the longest first
-            later.append(run)
-            ended(f"N = {run.n}")
-    runs = first + later[::-1]
+    own = executor is None
+    if own:  # before the reference compiles anything: an empty cache is then compiled once, here
+        executor = make_executor(scheduler, workers or min(len(ns), os.cpu_count() or 1), warm=partial(warm_up, config),
+                                 progress=progress)
+    with executor if own else nullcontext(executor):
+        if stages is not None:
+            stages("the reference solution, under way", 0, total)
+        comparison, profile = _reference(config, against, ns[-1])
+        ended(f"the {comparison.label}")
+        configs = level_configs(config, ns, executor.workers)[::-1]  # the longest first
+        outcomes = []
+        for outcome in executor.outcomes(run_one, configs, label=f"{config.name} levels"):
+            outcomes.append(outcome)
+            ended(f"N = {configs[outcome.index].particles.n}")
+        runs = [o.unwrap() for o in sorted(outcomes, key=lambda o: o.index)][::-1]
     errors = [density_error(run.final, profile, config, run.ends) for run in runs]
     width = config.geometry.r_max - config.geometry.r_min
     result = ConvergenceResult(
