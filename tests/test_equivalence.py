@@ -201,7 +201,12 @@ def test_a_whole_run_is_the_same_on_both_paths():
                         rel_tol=1e-9, abs_tol=1e-15)
 
 
-def test_the_stepper_is_chosen_by_what_it_supports():
+def test_the_stepper_is_chosen_by_what_it_supports(monkeypatch):
+    from sph1d.engine import threads
+
+    monkeypatch.setattr(threads, "busy_cores", lambda sample=0.0: 0.0)  # an idle machine: the choice by size alone
+    monkeypatch.setattr(threads, "usable_cores", lambda: numba.config.NUMBA_NUM_THREADS)
+
     def stepper(*overrides, n=100):
         return sph1d.Simulation(sph1d.load_config("sod", n=n, overrides=list(overrides))).stepper
 

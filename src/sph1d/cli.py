@@ -7,6 +7,7 @@
     sph1d converge PROBLEM [...]        L1(rho) and practical orders over resolutions
     sph1d paper [-o DIR]                every figure and table of the paper, and a report
     sph1d reference PROBLEM [...]       the grid reference solution as a table
+    sph1d cache info|clear              where the caches are and how big; empty them
 
 Exit codes: 0 success, 2 bad input, 3 a run that went bad, 4 a file that
 could not be written (or read), 128 + the signal's number for a run stopped by
@@ -104,6 +105,9 @@ def build_parser() -> argparse.ArgumentParser:
     _config_args(ref, "number of cells (default: problem.reference_cells)")
     ref.add_argument("--scheme", default="lagrange2", help="godunov, muscl, ppm, lagrange1 or lagrange2 (default lagrange2)")
     ref.add_argument("-o", "--output", help="CSV file (default: stdout)")
+
+    cache = sub.add_parser("cache", help="where the caches (compiled loops, reference solutions) are and how big; empty them")
+    cache.add_argument("action", choices=("info", "clear"), help="info: where and how big; clear: remove every entry")
     return parser
 
 
@@ -136,6 +140,11 @@ def main(argv: list[str] | None = None) -> int:
             return 128 + int(getattr(signal, err.signal, signal.SIGINT))
         if isinstance(err, SimulationError):
             print(f"sph1d: a run went bad: {err}", file=sys.stderr)
+            return EXIT_RUN_FAILED
+        from sph1d.reference.errors import ReferenceSolverError
+
+        if isinstance(err, ReferenceSolverError):
+            print(f"sph1d: the grid reference solution went bad: {err}", file=sys.stderr)
             return EXIT_RUN_FAILED
         raise
     except KeyboardInterrupt as stop:
@@ -265,9 +274,17 @@ def _run_into(files, config, args) -> tuple[int, str]:
 
 def _summary(simulation, result, config, files, draw: bool) -> None:
     """Print the run's summary and its errors against the exact or reference solution; draw the figure."""
+    from sph1d.reference.errors import ReferenceSolverError
+    from sph1d.verify.comparison import why_not_compared
+
     comparison = simulation.comparison()
     shown = result.snapshots[1:]  # every output time, as the paper draws several times on one plot
-    profiles = comparison.profiles([s.t for s in shown]) if comparison is not None else []
+    ends = (simulation.scheme.left, simulation.scheme.right)
+    uncompared = "" if comparison is not None else why_not_compared(config, ends, simulation.eos)
+    try:
+        profiles = comparison.profiles([s.t for s in shown]) if comparison is not None else []
+    except (ReferenceSolverError, ValueError) as err:  # the run is good; only its yardstick failed
+        comparison, profiles, uncompared = None, [], f"the reference solution failed: {err}"
     final, b = result.final, result.balance
     print(f"{config.name}: {config.particles.n} particles, nu = {config.geometry.nu}, t = {final.t:g}")
     s = config.sph
@@ -283,6 +300,8 @@ def _summary(simulation, result, config, files, draw: bool) -> None:
         error = simulation.compare(state, profile)[2]
         at = f" at t = {state.t:g}" if len(shown) > 1 else ""
         print(f"  L1(rho)      {error:.4e} against the {comparison.label}{at}")
+    if uncompared:
+        print(f"  L1(rho)      no comparison: {uncompared}")
     if draw:
         from sph1d.plotting import profile_figure
 
@@ -303,13 +322,17 @@ def cmd_exact(args) -> int:
     from sph1d.problems import get_problem
 
     config = load_config(args.problem, nu=args.nu, overrides=args.set)
+    _output_file(args.output)
     solver = get_problem(config.problem.name).exact_solution(config, initial_state(config, build_eos(config)))
     if solver is None:
         raise ConfigError(f"problem {config.problem.name!r} (nu = {config.geometry.nu}) has no exact solution; try 'sph1d reference'")
     if args.points < 2:
         raise ConfigError(f"-n {args.points}: at least 2 points are needed")
     g = config.geometry
-    solution = solver(np.linspace(g.r_min, g.r_max, args.points), args.t)
+    try:
+        solution = solver(np.linspace(g.r_min, g.r_max, args.points), args.t)
+    except ValueError as err:  # a time the solution does not have
+        raise ConfigError(f"--t {args.t!r}: {err}") from None
     write_profile_csv(args.output or sys.stdout, solution)
     print(f"# exact {solver.name} solution at t = {args.t:g}", file=sys.stderr)
     for key, value in solution.jumps.items():
@@ -326,8 +349,8 @@ def cmd_converge(args) -> int:
     config = load_config(args.problem, nu=args.nu, t_end=args.t_end, overrides=args.set)
     problem = get_problem(config.problem.name)
     n0_default, levels_default = getattr(problem, "CONVERGENCE", (max(10, config.particles.n // 4), 4))
-    n0 = args.n0 or n0_default
-    levels = args.levels or levels_default
+    n0 = n0_default if args.n0 is None else args.n0
+    levels = levels_default if args.levels is None else args.levels
     schemes = ()
     if args.grid_schemes is not None:
         from sph1d.reference import SCHEMES
@@ -370,20 +393,52 @@ def cmd_paper(args) -> int:
 
 
 def cmd_reference(args) -> int:
+    from sph1d.engine.preflight import check_ends_apart
     from sph1d.io import write_profile_csv
     from sph1d.model.setup import physical_setup
+    from sph1d.reference import SCHEMES
     from sph1d.verify.comparison import ReferenceComparison, supports_reference
 
     config = load_config(args.problem, nu=args.nu, t_end=args.t_end, overrides=args.set)
+    _output_file(args.output)
+    if args.scheme not in SCHEMES:
+        raise ConfigError(f"--scheme {args.scheme!r} is not one of {', '.join(SCHEMES)}")
+    cells = config.problem.reference_cells if args.n is None else args.n
+    if cells < 10:
+        raise ConfigError(f"-n {cells}: at least 10 cells are needed")
     setup = physical_setup(config)
     bounds = (setup.left, setup.right)
     if not supports_reference(config, bounds, setup.eos):
         raise ConfigError("the grid reference solver supports walls, the centre and pistons with an ideal or isothermal gas")
-    cells = args.n or config.problem.reference_cells
+    check_ends_apart(config, setup.left, setup.right)
     profile = ReferenceComparison(config, bounds, setup.eos, cells, args.scheme).profiles([config.time.t_end])[0]
     write_profile_csv(args.output or sys.stdout, profile)
     print(f"# reference solution ({args.scheme}, {cells} cells) at t = {profile.t:g}", file=sys.stderr)
     return 0
+
+
+def cmd_cache(args) -> int:
+    from sph1d import caches
+
+    if args.action == "info":
+        for cache in caches.caches():
+            note = f"  ({cache.note})" if cache.note else ""
+            print(f"{cache.name:<24} {cache.directory}{note}")
+            print(f"{'':<24} {len(cache.entries)} entries, {cache.files} files, {cache.size / 1e6:.1f} MB")
+        return 0
+    for cache, files, size in caches.clear():
+        print(f"{cache.name:<24} {cache.directory}: removed {files} files, {size / 1e6:.1f} MB")
+    return 0
+
+
+def _output_file(path: str | None) -> None:
+    """Refuse (ConfigError) an -o that is a directory or lies in no directory."""
+    if path is None:
+        return
+    if Path(path).is_dir():
+        raise ConfigError(f"-o {path}: is a directory; give a file name")
+    if not Path(path).parent.is_dir():
+        raise ConfigError(f"-o {path}: {Path(path).parent} is not a directory")
 
 
 class _Progress:
@@ -417,6 +472,7 @@ COMMANDS = {
     "converge": cmd_converge,
     "paper": cmd_paper,
     "reference": cmd_reference,
+    "cache": cmd_cache,
 }
 COMPILING = ("run", "converge", "paper", "reference")  # the commands that run compiled loops
 

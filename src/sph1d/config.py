@@ -132,6 +132,9 @@ class TimeSection:
     dt_min: float = option(1e-12, "smallest allowed time step, as a fraction of t_end - t_start (collapse)")
     stepping: str = choice(names.STEPPINGS, "global", "time steps")
     block_size: int = option(256, "time.stepping = block: particles per chunk (each chunk has its own step)")
+    max_steps: int = option(10_000_000, "stop the run (exit 3) after this many steps, or earlier if a shrinking step "
+                            "would need more")
+    max_wall_time: float = option(math.inf, "stop the run (exit 3) after this many seconds of wall time (inf: no limit)")
 
 
 @dataclass
@@ -202,6 +205,7 @@ class Config:
 
 SECTIONS = {f.name: f.type for f in dataclasses.fields(Config)}
 REGION_KEYS = ("r_max", "density", "velocity", "pressure", "specific_internal_energy")
+H_FACTOR_LEAST = 0.5  # below it the kernel's support 2h is shorter than the particle spacing
 
 
 
@@ -248,7 +252,8 @@ def _coerce(where: str, kind: str, choices, value):
         if isinstance(value, (int, float)):
             value = float(value)
         elif isinstance(value, list):
-            if not all(isinstance(row, list) and len(row) == 2 and all(isinstance(v, (int, float)) for v in row) for row in value):
+            if not all(isinstance(row, list) and len(row) == 2
+                       and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in row) for row in value):
                 fail("a table [[t, U], ...] of numbers")
         elif not isinstance(value, str):
             fail("a number, a table [[t, U], ...] or a string")
@@ -359,6 +364,8 @@ def read_toml(path: str | Path) -> dict:
             return tomllib.load(fh)
     except tomllib.TOMLDecodeError as err:
         raise ConfigError(f"config file {str(path)!r} is not valid TOML: {err}") from None
+    except UnicodeDecodeError as err:
+        raise ConfigError(f"config file {str(path)!r} is not UTF-8 text (as TOML must be): {err}") from None
 
 
 # -- validation ------------------------------------------------------------------
@@ -391,8 +398,10 @@ def validate(config: Config) -> None:
     need(t.dt_max > 0.0, f"time.dt_max = {t.dt_max!r} must be > 0")
     need(t.block_size >= 1, f"time.block_size = {t.block_size!r} must be >= 1")
     need(0.0 < t.dt_min < 1.0, f"time.dt_min = {t.dt_min!r} must be in (0, 1)")
+    need(t.max_steps >= 1, f"time.max_steps = {t.max_steps!r} must be >= 1")
+    need(t.max_wall_time > 0.0, f"time.max_wall_time = {t.max_wall_time!r} must be > 0 (inf: no limit)")
     need(s.scheme in names.SCHEMES, f"sph.scheme = {s.scheme!r} is not one of {names.SCHEMES.listing()}")
-    need(s.h_factor > 0.0, f"sph.h_factor = {s.h_factor!r} must be > 0")
+    _validate_smoothing(s.h_factor, p.n)
     for name in ("alpha", "beta", "eta", "conductivity", "xsph"):
         value = getattr(s, name)
         need(value >= 0.0 and math.isfinite(value), f"sph.{name} = {value!r} must be >= 0")
@@ -418,6 +427,19 @@ def validate(config: Config) -> None:
         raise ConfigError(f"boundaries.left = {b.left!r} at r = 0 for nu = {g.nu}: the left end is the symmetry centre, use 'centre'")
     need((b.left == "periodic") == (b.right == "periodic"), "boundaries: 'periodic' must be set on both ends")
     need(b.left != "periodic" or g.nu == 0, f"boundaries: 'periodic' is planar only, not nu = {g.nu}")
+
+
+def _validate_smoothing(h_factor: float, n: int) -> None:
+    """h = h_factor x the particle spacing must let the kernel (support 2h) see neighbours, and not the whole domain."""
+    if not math.isfinite(h_factor):
+        raise ConfigError(f"sph.h_factor = {h_factor!r} must be finite")
+    widest = 0.5 * n  # the kernel's support 2h as wide as the domain at the mean spacing
+    if h_factor < H_FACTOR_LEAST:
+        raise ConfigError(f"sph.h_factor = {h_factor!r}: the kernel (support 2h) would reach no neighbour at the "
+                          f"particle spacing; use {H_FACTOR_LEAST} to {widest:g}")
+    if h_factor >= widest:
+        raise ConfigError(f"sph.h_factor = {h_factor!r}: the kernel (support 2h) would be wider than the domain "
+                          f"with particles.n = {n}; use {H_FACTOR_LEAST} to {widest:g}")
 
 
 def _validate_regions(config: Config) -> None:

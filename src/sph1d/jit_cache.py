@@ -16,6 +16,12 @@ new directory and compiles afresh once; directories unused for 30 days are
 removed.  numba's own keys (its version, the CPU and its features, the
 function's signature) still apply inside the directory.
 
+An index or data file there that cannot be read (truncated by a full disk
+or a killed process, garbage) would make numba raise on every later run;
+sph1d removes it with a warning and numba compiles the function again
+(:func:`discard_corrupt_entries`, installed by :func:`configure` for when
+numba's cache module is loaded).
+
 This module is imported by ``sph1d/__init__.py`` before any compiled module.
 It does not import numba: if numba is not loaded yet it sets
 ``NUMBA_CACHE_DIR`` for it (processes started from this one inherit it, and
@@ -25,6 +31,9 @@ recognise it as configured), else it sets ``numba.config.CACHE_DIR``.
 from __future__ import annotations
 
 import hashlib
+import importlib.abc
+import importlib.util
+import logging
 import os
 import shutil
 import sys
@@ -36,6 +45,8 @@ from sph1d._version import __version__
 
 PACKAGE = Path(__file__).resolve().parent
 KEEP_DAYS = 30
+
+log = logging.getLogger(__name__)
 
 
 def source_hash(package: Path = PACKAGE) -> str:
@@ -77,6 +88,7 @@ def configure() -> Path | None:
     Returns the directory, or None if it cannot be created (then numba
     falls back to its own locations, with its own staleness rules).
     """
+    guard_loads()
     path = cache_directory()
     try:
         path.mkdir(parents=True, exist_ok=True)
@@ -112,3 +124,73 @@ def _prune(current: Path) -> None:
                 shutil.rmtree(path, ignore_errors=True)
         except OSError:
             pass
+
+
+# -- entries that cannot be read ---------------------------------------------------
+
+
+def discard_corrupt_entries(caching) -> None:
+    """Make numba's cache (the module ``numba.core.caching``) treat an index or data file that cannot be
+    read as absent: it is removed with a warning, and the function is compiled and stored again."""
+    files = caching.IndexDataCacheFile
+    if getattr(files, "_discards_corrupt_entries", False):
+        return
+    load_index, load_data = files._load_index, files._load_data
+
+    def _load_index(self):
+        try:
+            return load_index(self)
+        except Exception as err:  # a truncated or garbage pickle can fail in any way
+            _discard(self._index_path, err)
+            return {}
+
+    def _load_data(self, name):
+        try:
+            return load_data(self, name)
+        except OSError:
+            raise
+        except Exception as err:
+            path = self._data_path(name)
+            _discard(path, err)
+            raise OSError(f"{path} was unreadable") from err  # numba's load() takes an OSError as a miss
+
+    files._load_index, files._load_data = _load_index, _load_data
+    files._discards_corrupt_entries = True
+
+
+def _discard(path: str, err: Exception) -> None:
+    log.warning("numba cache: %s cannot be read (%s: %s); discarded, compiling again", path, type(err).__name__, err)
+    try:
+        os.unlink(path)
+    except OSError:
+        pass
+
+
+class _WhenNumbaCachingLoads(importlib.abc.MetaPathFinder):
+    """Apply :func:`discard_corrupt_entries` as soon as ``numba.core.caching`` is imported (without importing
+    numba before it is needed)."""
+
+    NAME = "numba.core.caching"
+
+    def find_spec(self, name, path, target=None):
+        if name != self.NAME:
+            return None
+        sys.meta_path.remove(self)
+        spec = importlib.util.find_spec(name)
+        if spec is not None and spec.loader is not None:
+            run = spec.loader.exec_module
+
+            def exec_module(module):
+                run(module)
+                discard_corrupt_entries(module)
+
+            spec.loader.exec_module = exec_module
+        return spec
+
+
+def guard_loads() -> None:
+    """Install :func:`discard_corrupt_entries` now if numba's cache module is loaded, else when it loads."""
+    if _WhenNumbaCachingLoads.NAME in sys.modules:
+        discard_corrupt_entries(sys.modules[_WhenNumbaCachingLoads.NAME])
+    elif not any(isinstance(finder, _WhenNumbaCachingLoads) for finder in sys.meta_path):
+        sys.meta_path.insert(0, _WhenNumbaCachingLoads())

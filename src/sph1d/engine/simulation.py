@@ -8,7 +8,11 @@ them to the end time, landing exactly on every output time.  After every
 step it checks that the state is finite, densities positive, particles
 ordered and inside the walls; a run that goes bad raises
 :class:`SimulationError` saying which particle, where and when, after the
-snapshots before it have been handed out.  SIGINT (Ctrl-C) or SIGTERM during
+snapshots before it have been handed out.  Before the run, what can be known
+is checked (:mod:`sph1d.engine.preflight`: pistons that meet the other end,
+memory); during it, the budgets of steps and wall time and a collapsing
+step (:mod:`sph1d.engine.watchdog`) stop it with :class:`RunLimitReached`.
+SIGINT (Ctrl-C) or SIGTERM during
 :meth:`Simulation.run` ends the step under way and raises
 :class:`RunInterrupted` with that step's state (a second Ctrl-C stops at
 once).
@@ -34,8 +38,10 @@ import numpy as np
 from sph1d import names
 from sph1d.config import Config
 from sph1d.engine.integrators import INTEGRATORS
+from sph1d.engine.preflight import preflight
 from sph1d.engine.scheme import SPHScheme
 from sph1d.engine.steppers import StepChecksFailed, StepCollapse, energy_update, make_stepper
+from sph1d.engine.watchdog import Watchdog
 from sph1d.model.initial import initial_state
 from sph1d.model.setup import physical_setup
 from sph1d.problems import check
@@ -55,6 +61,18 @@ class SimulationError(RuntimeError):
         self.t = t
         self.step = step
         self.last_state = last_state
+
+    def __reduce__(self):  # so that it comes back whole from a process pool's worker
+        keywords = {k: v for k, v in vars(self).items() if not k.startswith("_")}
+        return _rebuild_error, (type(self), str(self), keywords)
+
+
+def _rebuild_error(cls, message: str, keywords: dict) -> SimulationError:
+    return cls(message, **keywords)
+
+
+class RunLimitReached(SimulationError):
+    """A run stopped by ``time.max_steps``, ``time.max_wall_time`` or a collapsing time step."""
 
 
 class RunInterrupted(SimulationError):
@@ -163,6 +181,7 @@ class Simulation:
         self.config = config
         setup = physical_setup(config, left_velocity=left_velocity, right_velocity=right_velocity,
                                sound_speed=sound_speed)
+        preflight(config, setup.left, setup.right)
         self.eos = setup.eos
         time_cfg, engine = config.time, config.engine
         self.scheme = SPHScheme(config.geometry.nu, self.eos, setup.left, setup.right, config.sph,
@@ -211,6 +230,7 @@ class Simulation:
             on_snapshot(snapshots[-1], steps)
         stepper.start(state, self.rates)
         started = time.perf_counter()
+        watchdog = Watchdog(cfg, steps=steps)
 
         def progress(current, dt, k):
             on_step(current, dt, steps + k)
@@ -241,6 +261,9 @@ class Simulation:
                 if right.moving:
                     work += done.work_right
                 state = done.state
+                stopping = watchdog.check(steps, state.t)
+                if stopping:
+                    raise RunLimitReached(stopping, t=state.t, step=steps, last_state=state.copy())
                 if stop.received:
                     raise RunInterrupted(f"stopped by {stop.received} at t = {state.t:.6g}, step {steps}",
                                          signal=stop.received, t=state.t, step=steps, last_state=state.copy())

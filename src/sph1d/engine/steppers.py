@@ -39,6 +39,7 @@ import numpy as np
 from sph1d import names
 from sph1d.config import ConfigError
 from sph1d.engine.scheme import Rates, SPHScheme, StepLimit, limit_from
+from sph1d.engine.threads import automatic_threads
 from sph1d.sph import fused, substeps
 from sph1d.sph.layout import (
     ACTIVE, COLLAPSE, COLLAPSED_AT, FINEST, FINEST_LEVEL, GHOSTS_LEFT, GHOSTS_RIGHT, GROW, LAST_RING, LAST_TICK,
@@ -463,9 +464,10 @@ class BlockStepper:
 
 
 def thread_count(threads: int, n: int, parallel_from: int) -> int:
-    """``engine.threads`` resolved: 0 means all of numba's threads from ``parallel_from`` particles up, else one."""
+    """``engine.threads`` resolved: 0 means the cores free of other work from ``parallel_from`` particles up
+    (:mod:`sph1d.engine.threads`), else one."""
     if threads == 0:
-        return numba.config.NUMBA_NUM_THREADS if n >= parallel_from else 1
+        return automatic_threads(numba.config.NUMBA_NUM_THREADS, n, parallel_from)
     return threads
 
 

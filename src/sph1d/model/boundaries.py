@@ -141,10 +141,10 @@ class Piston(Boundary):
             table = np.asarray(velocity, dtype=float)
             if table.ndim != 2 or table.shape[1] != 2 or table.shape[0] < 2:
                 raise ValueError("piston velocity table must have rows (t, U), at least two")
-            if not np.all(np.diff(table[:, 0]) > 0):
-                raise ValueError("piston velocity table: times must increase strictly")
             if not np.all(np.isfinite(table)):
                 raise ValueError("piston velocity table: entries must be finite")
+            if not np.all(np.diff(table[:, 0]) > 0):
+                raise ValueError("piston velocity table: times must increase strictly")
             self._table = table
             self._u = lambda t: float(np.interp(t, table[:, 0], table[:, 1]))
         self._last = (self.t0, self.x0)
@@ -224,8 +224,11 @@ def _piston_table(side: str, setting):
     path = Path(setting)
     if not path.is_file():
         raise ConfigError(f"boundaries.{side}_velocity = {setting!r}: no such table file (CSV with columns t,U)")
-    with path.open() as fh:
-        rows = [row for row in csv.reader(fh) if row and not row[0].lstrip().startswith("#")]
+    try:
+        with path.open() as fh:
+            rows = [row for row in csv.reader(fh) if row and not row[0].lstrip().startswith("#")]
+    except (UnicodeDecodeError, csv.Error) as err:
+        raise ConfigError(f"boundaries.{side}_velocity = {setting!r}: not a text table (CSV with columns t,U): {err}") from None
     try:
         if rows and not _is_number(rows[0][0]):
             rows = rows[1:]

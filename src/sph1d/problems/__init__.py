@@ -13,14 +13,25 @@ Contract of a problem module:
 4. optional hooks for prescribed functions of time that a TOML file cannot
    hold: ``piston(config, side) -> (velocity, position)`` callables of t
    (used where the config says ``boundaries.<side>_velocity = "problem"``)
-   and ``sound_speed(config) -> callable`` (an isothermal gas with c(t)).
+   and ``sound_speed(config) -> callable`` (an isothermal gas with c(t));
+5. optional ``check(config) -> str | None``: what is wrong with a config
+   that the parameters' own checks cannot see (e.g. a parameter whose range
+   depends on the geometry), as a message naming the field and value;
+6. optional ``EXACT_CLOCK = "absolute"``: the exact solution's time is the
+   run's time (default ``"start"``: it counts from ``time.t_start``, the
+   moment of the initial state).
 
 A TOML file whose ``problem.name`` is a registered problem starts from that
-problem's defaults; ``custom`` starts from the schema defaults.
+problem's defaults; ``custom`` starts from the schema defaults.  The name
+cannot be changed afterwards (``--set problem.name=sedov`` on ``sod`` would
+compare sod's gas with Sedov's solution).  A new end time (``--t-end``)
+drops the output times of the problem or file that fall after it, with a
+warning; output times given beside it must lie inside the run.
 """
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 from types import ModuleType
 
@@ -28,6 +39,8 @@ from sph1d.config import Config, ConfigError, apply_overrides, read_toml, update
 from sph1d.problems import blast, custom, guderley, homothermal, noh, sedov, sod
 
 PROBLEMS: dict[str, ModuleType] = {m.NAME: m for m in (sod, blast, sedov, noh, guderley, homothermal, custom)}
+
+log = logging.getLogger(__name__)
 
 
 def get_problem(name: str) -> ModuleType:
@@ -65,7 +78,12 @@ def load_config(
     """
     if source.endswith(".toml") or Path(source).suffix or "/" in source:
         data = read_toml(source)
+        for section in ("problem", "geometry"):
+            if not isinstance(data.get(section, {}), dict):
+                raise ConfigError(f"{source}: [{section}] must be a table, not {data[section]!r}")
         problem_name = data.get("problem", {}).get("name", "custom")
+        if not isinstance(problem_name, str):
+            raise ConfigError(f"{source}: problem.name = {problem_name!r}: expected a string")
         file_nu = data.get("geometry", {}).get("nu")
         base = default_config(problem_name, nu if nu is not None else file_nu if isinstance(file_nu, int) else None)
         config = update_from_dict(base, data, source)
@@ -78,9 +96,26 @@ def load_config(
         extra.insert(0, f"particles.n={n}")
     if t_end is not None:
         extra.insert(0, f"time.t_end={t_end!r}")
+    base = config
     config = apply_overrides(config, extra)
+    if config.problem.name != base.problem.name:
+        raise ConfigError(f"problem.name = {config.problem.name!r}: the set-up is that of {base.problem.name!r}; run "
+                          f"{config.problem.name!r} itself, or a TOML file with [problem] name = {config.problem.name!r}")
+    _drop_outputs_outside(config, base)
     check(config)
     return config
+
+
+def _drop_outputs_outside(config: Config, base: Config) -> None:
+    """Output times of the problem or file outside a new [t_start, t_end] are dropped, with a warning."""
+    t = config.time
+    if t.outputs != base.time.outputs or (t.t_start, t.t_end) == (base.time.t_start, base.time.t_end):
+        return
+    dropped = [s for s in t.outputs if not t.t_start <= s <= t.t_end]
+    if dropped:
+        t.outputs = [s for s in t.outputs if t.t_start <= s <= t.t_end]
+        log.warning("time.outputs: dropped %s, outside the run's [t_start, t_end] = [%g, %g]",
+                    ", ".join(f"{s:g}" for s in dropped), t.t_start, t.t_end)
 
 
 def check(config: Config) -> None:
@@ -100,6 +135,9 @@ def check(config: Config) -> None:
         verdict = declared[key].check(value) if declared[key].check else None
         if verdict:
             raise ConfigError(f"problem.{key} = {value!r} {verdict}")
+    verdict = problem.check(config) if hasattr(problem, "check") else None
+    if verdict:
+        raise ConfigError(verdict)
     validate(config)
 
 

@@ -11,6 +11,8 @@ and brings the reflected shock to the piston at t = 0.78958 (the paper:
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from sph1d.config import Config
@@ -23,8 +25,10 @@ PARAMETERS = {
     # None: the default time scale (post-shock pressure 1 at t = 0, focusing at 0.59615);
     # 0.5958 gives the paper's printed focusing time
     "t_focus": Parameter(None, "focusing time t_f of the exact solution (None: post-shock pressure 1 at t = 0)",
-                         lambda v: None if v is None or (isinstance(v, (int, float)) and v > 0) else "must be > 0"),
+                         lambda v: None if v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)
+                                                         and math.isfinite(v) and v > 0) else "must be a finite number > 0"),
 }
+EXACT_CLOCK = "absolute"  # the shock meets the piston at r = r_max at t = 0
 
 TABLE_POINTS = 400
 
@@ -55,7 +59,8 @@ def _solver(config: Config):
 
 
 def exact_solution(config: Config, initial):
-    if config.eos.kind != "ideal" or len(config.initial.regions) != 1:
+    """The exact solution, if the gas at rest is its state at time.t_start (up to t = 0, when the shock forms)."""
+    if config.eos.kind != "ideal" or len(config.initial.regions) != 1 or config.time.t_start > 0.0:
         return None
     return _solver(config)
 

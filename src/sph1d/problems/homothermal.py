@@ -24,6 +24,15 @@ PARAMETERS = {
 }
 
 TABLE_POINTS = 200
+EXACT_CLOCK = "absolute"  # the exact solution starts at t0 = time.t_start and focuses at t = 0
+
+
+def check(config: Config) -> str | None:
+    """alpha must also exceed 1/(nu + 1): below it no regular sonic point exists."""
+    alpha, nu = config.problem.params.get("alpha", PARAMETERS["alpha"].default), config.geometry.nu
+    if not 1.0 / (nu + 1) < alpha < 1.0:
+        return f"problem.alpha = {alpha!r} must be in (1/(nu + 1), 1) = ({1.0 / (nu + 1):.6g}, 1) for nu = {nu}"
+    return None
 
 
 def default_config(nu: int) -> Config:

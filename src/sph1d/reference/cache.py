@@ -4,8 +4,9 @@
 ``compute()`` and stores its result.  The file name is the SHA-256 of the
 canonical JSON of ``{"key": key, "version": sph1d.__version__}`` (sorted keys,
 no whitespace), so a new package version never reuses old results; the key
-is stored in the file too and checked on loading.  Files are compressed
-``.npz``, written atomically, in
+is stored in the file too and checked on loading.  A file that cannot be
+read (truncated, garbage) is removed with a warning and the solution
+computed again.  Files are compressed ``.npz``, written atomically, in
 
     $SPH1D_CACHE_DIR/reference    if SPH1D_CACHE_DIR is set,
     $XDG_CACHE_HOME/sph1d/reference or ~/.cache/sph1d/reference otherwise.
@@ -18,6 +19,8 @@ import json
 import logging
 import os
 import tempfile
+import zipfile
+import zlib
 from pathlib import Path
 from typing import Callable, Mapping
 
@@ -27,6 +30,9 @@ from sph1d._version import __version__
 from sph1d.reference.solution import GridSolution
 
 logger = logging.getLogger(__name__)
+
+#: what reading a damaged .npz can raise (a truncated zip, a bad member, a stored array of the wrong shape)
+UNREADABLE = (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile, zlib.error)
 
 
 def cache_directory() -> Path:
@@ -70,8 +76,9 @@ def cached(key: Mapping, compute: Callable[[], GridSolution],
                     logger.debug("reference cache hit: %s", path)
                     return GridSolution.from_arrays(stored)
                 logger.warning("reference cache: %s holds another key; recomputing", path)
-        except (OSError, ValueError, KeyError) as err:
-            logger.warning("reference cache: cannot read %s (%s); recomputing", path, err)
+        except UNREADABLE as err:
+            logger.warning("reference cache: cannot read %s (%s: %s); removed, recomputing", path, type(err).__name__, err)
+            path.unlink(missing_ok=True)
     solution = compute()
     if not isinstance(solution, GridSolution):
         raise TypeError(f"compute() returned {type(solution).__name__}, not a GridSolution")

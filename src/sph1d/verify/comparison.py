@@ -1,7 +1,10 @@
 """What a run is compared with: its exact solution, or a grid reference solution.
 
-:func:`comparison_for` asks the problem for an exact solution; where there
-is none (or the problem says ``compare = "reference"``) it sets up the
+:func:`comparison_for` asks the problem for an exact solution, valid for
+the ends the problem defines (a periodic or free end is not the wall the
+solution was derived for) and evaluated at the time since ``time.t_start``
+(unless the problem's exact solution keeps absolute time, ``EXACT_CLOCK``);
+where there is none (or the problem says ``compare = "reference"``) it sets up the
 second-order Lagrangian grid solver of :mod:`sph1d.reference` on the same
 regions, boundaries and EOS, computed once and cached on disk.  Both give
 :class:`Profile` records with the standard field names, so SPH output,
@@ -51,21 +54,23 @@ class Comparison:
 
 
 class ExactComparison(Comparison):
-    """An exact solver on a fine uniform grid between the two ends (which may move)."""
+    """An exact solver on a fine uniform grid between the two ends (which may move), at the time
+    ``t - t0`` of the solution (``t0``: the run's time at the solution's t = 0)."""
 
     kind = "exact"
 
-    def __init__(self, solver, boundaries, points: int):
+    def __init__(self, solver, boundaries, points: int, t0: float = 0.0):
         self.solver = solver
         self.left, self.right = boundaries
         self.points = points
+        self.t0 = t0
         self.label = f"exact ({solver.name})"
 
     def profiles(self, times) -> list[Profile]:
         out = []
         for t in times:
             grid = np.linspace(self.left.position(t), self.right.position(t), self.points)
-            s = self.solver(grid, t)
+            s = self.solver(grid, t - self.t0)
             out.append(Profile(t, s.position, s.density, s.velocity, s.pressure, s.specific_internal_energy, dict(s.jumps)))
         return out
 
@@ -152,10 +157,11 @@ def comparison_for(config: Config, initial: ParticleState, boundaries, eos) -> C
     if mode == "none":
         return None
     problem = get_problem(config.problem.name)
-    exact = None if mode == "reference" else problem.exact_solution(config, initial)
-    if exact is not None and _valid(exact, config):
+    exact = None if mode == "reference" or not _problem_ends(config, problem) else problem.exact_solution(config, initial)
+    t0 = config.time.t_start if getattr(problem, "EXACT_CLOCK", "start") == "start" else 0.0
+    if exact is not None and _valid(exact, config, t0):
         points = max(8 * config.particles.n, 4000)
-        return ExactComparison(exact, boundaries, points)
+        return ExactComparison(exact, boundaries, points, t0)
     if mode == "exact":
         return None
     if supports_reference(config, boundaries, eos):
@@ -163,10 +169,25 @@ def comparison_for(config: Config, initial: ParticleState, boundaries, eos) -> C
     return None
 
 
-def _valid(solver, config: Config) -> bool:
+def why_not_compared(config: Config, boundaries, eos) -> str:
+    """Why :func:`comparison_for` found nothing to compare with (for the run's summary)."""
+    if config.problem.compare == "none":
+        return "problem.compare = 'none'"
+    kinds = [b.name for b in boundaries]
+    ends = kinds[0] if kinds[0] == kinds[1] else " and ".join(kinds)
+    return f"neither an exact nor a grid reference solution for this set-up ({ends} ends, {eos.name} gas)"
+
+
+def _problem_ends(config: Config, problem) -> bool:
+    """Whether the ends are of the kinds the problem defines (those its exact solution is derived for)."""
+    ends = problem.default_config(config.geometry.nu).boundaries
+    return (config.boundaries.left, config.boundaries.right) == (ends.left, ends.right)
+
+
+def _valid(solver, config: Config, t0: float) -> bool:
     """An unbounded exact solution is valid while its waves stay inside the domain."""
     g = config.geometry
-    jumps = solver.jumps(config.time.t_end)
+    jumps = solver.jumps(config.time.t_end - t0)
     return all(g.r_min <= x <= g.r_max for x in jumps.values() if np.isfinite(x))
 
 

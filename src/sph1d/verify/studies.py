@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sph1d.engine.preflight import check_memory
 from sph1d.jit_cache import nothing_compiled
 from sph1d.verify.analysis import l1_norm, practical_orders, smoothed
 from sph1d.verify.comparison import ExactComparison, Profile, ReferenceComparison, comparison_for
@@ -58,7 +59,12 @@ def resolutions(n0: int, levels: int) -> list[int]:
         raise ConfigError(f"--levels {levels}: a convergence study needs at least 2 levels")
     if n0 < 10:
         raise ConfigError(f"--n0 {n0}: at least 10 particles are needed")
-    return [n0 * 2**k for k in range(levels)]
+    ns = [n0 * 2**k for k in range(levels)]
+    try:
+        check_memory(ns[-1], 2, "particles.n")
+    except ConfigError as err:
+        raise ConfigError(f"--n0 {n0}, --levels {levels}: the finest level, {err}") from None
+    return ns
 
 
 def level_configs(config: Config, ns: list[int], workers: int) -> list[Config]:
@@ -69,10 +75,15 @@ def level_configs(config: Config, ns: list[int], workers: int) -> list[Config]:
 
 def run_one(config: Config) -> RunSummary:
     """One SPH run of a study (a top-level function, so a process pool can call it)."""
-    from sph1d.engine.simulation import Simulation
+    from sph1d.engine.simulation import RunInterrupted, Simulation, SimulationError
 
     simulation = Simulation(config)
-    result = simulation.run()
+    try:
+        result = simulation.run()
+    except RunInterrupted:
+        raise
+    except SimulationError as err:  # say which level
+        raise SimulationError(f"particles.n = {config.particles.n}: {err}", t=err.t, step=err.step) from None
     t = result.final.t
     ends = [(b.name, b.position(t), b.velocity(t)) for b in (simulation.scheme.left, simulation.scheme.right)]
     return RunSummary(config.particles.n, result.final, result.steps, result.wall_time,
