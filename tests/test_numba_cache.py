@@ -56,3 +56,73 @@ def test_the_first_run_says_it_compiles(tmp_path, monkeypatch, capsys):
     (tmp_path / "sub").mkdir()
     (tmp_path / "sub" / "f.nbi").write_bytes(b"")
     assert not jit_cache.nothing_compiled()
+
+
+LOOPS = """
+import numba
+
+
+@numba.njit(cache=True)
+def twice(x):
+    return 2.0 * x
+
+
+@numba.njit(cache=True)
+def thrice(x):
+    return 3.0 * x
+"""
+
+
+def _load_and_call(path):
+    """Import the module at ``path`` afresh (new dispatchers, so numba reads its cache) and call both functions."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("loops", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    assert (module.twice(21.0), module.thrice(14.0)) == (42.0, 42.0)
+
+
+def test_a_damaged_numba_cache_file_is_discarded_and_compiled_again(tmp_path, monkeypatch, caplog):
+    """A truncated index (of twice), a garbage data file (of thrice): each is removed with a warning,
+    and the next load reads the cache again."""
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "cache"))
+    path = tmp_path / "loops.py"
+    path.write_text(LOOPS)
+    _load_and_call(path)  # compiles and stores
+    index = next((tmp_path / "cache").rglob("loops.twice-*.nbi"))
+    data = next((tmp_path / "cache").rglob("loops.thrice-*.nbc"))
+    index.write_bytes(index.read_bytes()[:20])
+    data.write_bytes(b"\x80\x04garbage")
+    _load_and_call(path)
+    for damaged in (index, data):
+        assert f"numba cache: {damaged} cannot be read" in caplog.text and "compiling again" in caplog.text
+    caplog.clear()
+    _load_and_call(path)
+    assert "cannot be read" not in caplog.text  # stored whole again
+    assert index.stat().st_size > 20
+
+
+def test_cache_info_and_clear_say_where_and_empty_both_caches(tmp_path, monkeypatch, capsys):
+    from sph1d.cli import main
+    from sph1d.reference import cache as reference_cache
+
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "numba"))
+    monkeypatch.setenv("SPH1D_CACHE_DIR", str(tmp_path / "sph1d"))
+    compiled = tmp_path / "numba" / "numba-0.0-old" / "sph"
+    compiled.mkdir(parents=True)
+    (compiled / "f.nbi").write_bytes(b"x" * 1000)
+    (compiled / "f.1.nbc").write_bytes(b"y" * 2000)
+    (tmp_path / "numba" / "unrelated.txt").write_text("not ours")
+    reference_cache.cache_directory().mkdir(parents=True)
+    (reference_cache.cache_directory() / "abc.npz").write_bytes(b"z" * 500_000)
+    assert main(["cache", "info"]) == 0
+    out = capsys.readouterr().out
+    assert str(tmp_path / "numba") in out and str(reference_cache.cache_directory()) in out
+    assert "1 entries, 2 files, 0.0 MB" in out and "1 entries, 1 files, 0.5 MB" in out
+    assert main(["cache", "clear"]) == 0
+    assert "removed 2 files" in capsys.readouterr().out
+    assert not (tmp_path / "numba" / "numba-0.0-old").exists() and not any(reference_cache.cache_directory().iterdir())
+    assert (tmp_path / "numba" / "unrelated.txt").exists()
+    main(["cache", "info"])
+    assert capsys.readouterr().out.count("0 entries, 0 files") == 2

@@ -79,3 +79,20 @@ def test_keys_must_be_json(tmp_path):
 def test_compute_must_return_a_grid_solution(tmp_path):
     with pytest.raises(TypeError, match="not a GridSolution"):
         reference_cache.cached(KEY, lambda: {"density": 1}, directory=tmp_path)
+
+
+@pytest.mark.parametrize("damage", ["truncated", "garbage", "empty", "bad member"])
+def test_a_damaged_entry_is_discarded_with_a_warning_and_recomputed(tmp_path, caplog, damage):
+    calls = []
+    first = reference_cache.cached(KEY, compute_counting(calls), directory=tmp_path)
+    path = reference_cache.cache_path(KEY, tmp_path)
+    data = path.read_bytes()
+    damaged = {"truncated": data[: len(data) // 2], "garbage": bytes(range(256)) * 8, "empty": b"",
+               "bad member": data[:200] + bytes(len(data) - 400) + data[-200:]}[damage]
+    path.write_bytes(damaged)
+    again = reference_cache.cached(KEY, compute_counting(calls), directory=tmp_path)
+    assert len(calls) == 2
+    assert f"reference cache: cannot read {path}" in caplog.text and "recomputing" in caplog.text
+    assert np.array_equal(again.field("density"), first.field("density"))
+    reference_cache.cached(KEY, compute_counting(calls), directory=tmp_path)  # the entry is whole again
+    assert len(calls) == 2
