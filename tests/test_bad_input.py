@@ -144,6 +144,8 @@ BAD = [  # (arguments, message); {d} is a directory of test files
     (["reference", "sod", "--scheme", "foo"], "--scheme 'foo' is not one of godunov"),
     (["reference", "sod", "-n", "-10"], "-n -10: at least 10 cells"),
     (["reference", "sod", "-n", "0"], "-n 0: at least 10 cells"),
+    (["reference", "sod", "-n", "64", "--t-end", "1e6"],
+     r"time.t_end = 1000000.0: the grid reference solution on 64 cells would take about 1.5\d*e\+08 steps"),
     (["converge", "sod", "--levels", "0", "-o", "{d}"], "--levels 0: a convergence study needs at least 2 levels"),
     (["converge", "sod", "--n0", "0", "-o", "{d}"], "--n0 0: at least 10 particles"),
     (["converge", "sod", "--levels", "40", "-o", "{d}"], r"the finest level, particles.n = \d+: the run would need about"),

@@ -393,7 +393,7 @@ def cmd_paper(args) -> int:
 
 
 def cmd_reference(args) -> int:
-    from sph1d.engine.preflight import check_ends_apart
+    from sph1d.engine.preflight import check_ends_apart, check_grid_steps
     from sph1d.io import write_profile_csv
     from sph1d.model.setup import physical_setup
     from sph1d.reference import SCHEMES
@@ -411,6 +411,7 @@ def cmd_reference(args) -> int:
     if not supports_reference(config, bounds, setup.eos):
         raise ConfigError("the grid reference solver supports walls, the centre and pistons with an ideal or isothermal gas")
     check_ends_apart(config, setup.left, setup.right)
+    check_grid_steps(config, cells)
     profile = ReferenceComparison(config, bounds, setup.eos, cells, args.scheme).profiles([config.time.t_end])[0]
     write_profile_csv(args.output or sys.stdout, profile)
     print(f"# reference solution ({args.scheme}, {cells} cells) at t = {profile.t:g}", file=sys.stderr)

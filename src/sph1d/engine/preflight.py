@@ -9,11 +9,16 @@ once the two ends are set up and before the particles exist; it raises
 - the particles, the working arrays of a step and the snapshots a run keeps
   in memory would not fit in the memory available (:func:`check_memory`).
 
+:func:`check_grid_steps` estimates the steps of a grid reference run
+(``sph1d reference``) against ``time.max_steps``.
+
 The smoothing length against the particle spacing is a check of the
 configuration alone (:func:`sph1d.config.validate`).
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -26,6 +31,7 @@ STEP_BYTES = 640
 #: bytes a particle takes in one snapshot kept in memory
 SNAPSHOT_BYTES = 8 * (len(ParticleState.__dataclass_fields__) - 1)
 PATH_SAMPLES = 257  # times at which the paths of the ends are compared
+GRID_CFL = 0.5  # the Courant number of the step-count estimate of a grid run
 
 
 def preflight(config: Config, left, right) -> None:
@@ -53,6 +59,26 @@ def check_ends_apart(config: Config, left, right) -> None:
     raise ConfigError(f"boundaries.{side}_velocity = {setting!r}: the {side} piston meets {meets} by t = {when:.6g}, "
                       f"before time.t_end = {t.t_end!r}; the gas between would have no volume left "
                       "(end the run earlier or slow the piston)")
+
+
+def check_grid_steps(config: Config, cells: int, cfl: float = GRID_CFL) -> None:
+    """Raise ConfigError if a grid run of ``cells`` cells over the run's time would take more than
+    ``time.max_steps`` steps at the initial signal speed (max |u| + c of the regions; a prescribed c(t) is not known
+    here, nor are the faster waves that may come later)."""
+    t, g = config.time, config.geometry
+    speeds = []
+    for region in config.initial.regions:
+        u, rho = abs(region.get("velocity", 0.0)), region["density"]
+        if config.eos.kind == "isothermal":
+            c2 = config.eos.sound_speed ** 2
+        else:
+            p = region.get("pressure", (config.eos.gamma - 1.0) * rho * region.get("specific_internal_energy", 0.0))
+            c2 = config.eos.gamma * (p + config.eos.p_inf) / rho
+        speeds.append(u + math.sqrt(max(c2, 0.0)))
+    steps = (t.t_end - t.t_start) * max(speeds) * cells / ((g.r_max - g.r_min) * cfl)
+    if steps > t.max_steps:
+        raise ConfigError(f"time.t_end = {t.t_end!r}: the grid reference solution on {cells} cells would take about "
+                          f"{steps:.3g} steps (signal speed {max(speeds):.3g}), more than time.max_steps = {t.max_steps}")
 
 
 def _first_contact(gap, times: np.ndarray, k: int) -> float:
