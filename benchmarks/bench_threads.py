@@ -1,0 +1,78 @@
+"""One thread, two threads and the automatic choice, on an idle machine and beside one busy process.
+
+    python benchmarks/bench_threads.py [--problem sod] [-n 20000] [--t-end 0.01] [--repeat 2]
+
+Each configuration runs in-process through the public API (``engine.threads``
+= 1, 2 and 0, the automatic choice), first with nothing else started by this
+script ("idle": on a shared machine other work may still be running, so the
+table also shows the busy cores measured just before each run) and then
+beside a competitor this script starts itself: a Python process spinning
+in a busy loop (one core).  Columns: condition, threads asked, threads the
+run took, wall s (the best of ``--repeat`` runs), particle-steps per second,
+and the busy cores other processes kept (``sph1d.engine.threads.busy_cores``,
+measured over 0.25 s before the run).  A warm-up run compiles the threaded
+step first, so no row includes compilation.
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import time
+
+import sph1d
+from sph1d.engine.threads import busy_cores
+
+SPIN = "while True:\n    pass\n"
+
+
+def run(problem: str, n: int, t_end: float, threads: int, repeat: int):
+    """(threads taken, best wall s, particle-steps per second, busy cores before) of ``repeat`` runs."""
+    best, taken, busy, rate = float("inf"), 0, 0.0, 0.0
+    for _ in range(repeat):
+        config = sph1d.load_config(problem, n=n, t_end=t_end, overrides=[f"engine.threads={threads}", "problem.compare=none"])
+        busy = busy_cores()
+        simulation = sph1d.Simulation(config)
+        started = time.perf_counter()
+        result = simulation.run(stop_on_signal=False)
+        wall = time.perf_counter() - started
+        if wall < best:
+            best, taken, rate = wall, simulation.stepper.threads, result.particle_steps / wall
+    return taken, best, rate, busy
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--problem", default="sod")
+    parser.add_argument("-n", type=int, default=20_000)
+    parser.add_argument("--t-end", type=float, default=0.01)
+    parser.add_argument("--repeat", type=int, default=2)
+    args = parser.parse_args()
+    print(f"{args.problem}, N = {args.n}, t_end = {args.t_end}; warming up (compiling the threaded step) ...", flush=True)
+    run(args.problem, 2000, args.t_end / 10, 2, 1)
+    sph1d.Simulation(sph1d.load_config(args.problem, n=args.n, t_end=args.t_end / 10, overrides=["engine.threads=1"])).run()
+    rows = []
+    for condition in ("idle", "one busy process"):
+        competitor = None
+        if condition != "idle":
+            competitor = subprocess.Popen([sys.executable, "-c", SPIN])
+            time.sleep(1.0)  # let it take its core
+        try:
+            for threads, label in ((1, "1"), (2, "2"), (0, "auto")):
+                taken, wall, rate, busy = run(args.problem, args.n, args.t_end, threads, args.repeat)
+                rows.append((condition, label, taken, wall, rate, busy))
+                print(f"  {condition:<17} threads {label:<4} -> {taken}: {wall:7.2f} s", flush=True)
+        finally:
+            if competitor is not None:
+                competitor.kill()
+                competitor.wait()
+    print()
+    print("| condition | engine.threads | threads taken | wall s | particle-steps/s | busy cores elsewhere |")
+    print("|---|---|--:|--:|--:|--:|")
+    for condition, label, taken, wall, rate, busy in rows:
+        print(f"| {condition} | {label} | {taken} | {wall:.2f} | {rate:.3g} | {busy:.2f} |")
+
+
+if __name__ == "__main__":
+    main()
