@@ -1,6 +1,7 @@
 """One thread, two threads and the automatic choice, on an idle machine and beside one busy process.
 
     python benchmarks/bench_threads.py [--problem sod] [-n 20000] [--t-end 0.01] [--repeat 2]
+                                       [--threads 1 2 0] [--conditions idle loaded]
 
 Each configuration runs in-process through the public API (``engine.threads``
 = 1, 2 and 0, the automatic choice), first with nothing else started by this
@@ -48,18 +49,22 @@ def main() -> None:
     parser.add_argument("-n", type=int, default=20_000)
     parser.add_argument("--t-end", type=float, default=0.01)
     parser.add_argument("--repeat", type=int, default=2)
+    parser.add_argument("--threads", type=int, nargs="+", default=[1, 2, 0], help="engine.threads values (0: automatic)")
+    parser.add_argument("--conditions", nargs="+", choices=("idle", "loaded"), default=["idle", "loaded"],
+                        help="loaded: beside one busy process started here")
     args = parser.parse_args()
     print(f"{args.problem}, N = {args.n}, t_end = {args.t_end}; warming up (compiling the threaded step) ...", flush=True)
     run(args.problem, 2000, args.t_end / 10, 2, 1)
     sph1d.Simulation(sph1d.load_config(args.problem, n=args.n, t_end=args.t_end / 10, overrides=["engine.threads=1"])).run()
     rows = []
-    for condition in ("idle", "one busy process"):
+    for condition in args.conditions:
         competitor = None
-        if condition != "idle":
+        if condition == "loaded":
             competitor = subprocess.Popen([sys.executable, "-c", SPIN])
             time.sleep(1.0)  # let it take its core
         try:
-            for threads, label in ((1, "1"), (2, "2"), (0, "auto")):
+            for threads in args.threads:
+                label = str(threads) if threads else "auto"
                 taken, wall, rate, busy = run(args.problem, args.n, args.t_end, threads, args.repeat)
                 rows.append((condition, label, taken, wall, rate, busy))
                 print(f"  {condition:<17} threads {label:<4} -> {taken}: {wall:7.2f} s", flush=True)
