@@ -208,6 +208,8 @@ def boundary_from_config(config: Config, side: str, velocity=None, problem=None)
     else:
         try:
             boundary = Piston(x0, _piston_table(side, setting), t0=config.time.t_start)
+        except ConfigError:  # names the field already
+            raise
         except ValueError as err:
             raise ConfigError(f"boundaries.{side}_velocity = {setting!r}: {err}") from None
     try:
