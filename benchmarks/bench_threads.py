@@ -18,6 +18,7 @@ step first, so no row includes compilation.
 from __future__ import annotations
 
 import argparse
+import os
 import subprocess
 import sys
 import time
@@ -25,7 +26,7 @@ import time
 import sph1d
 from sph1d.engine.threads import busy_cores
 
-SPIN = "while True:\n    pass\n"
+SPIN = "import os\nparent = {}\nwhile os.getppid() == parent:\n    pass\n"  # busy until this script ends
 
 
 def run(problem: str, n: int, t_end: float, threads: int, repeat: int):
@@ -60,7 +61,7 @@ def main() -> None:
     for condition in args.conditions:
         competitor = None
         if condition == "loaded":
-            competitor = subprocess.Popen([sys.executable, "-c", SPIN])
+            competitor = subprocess.Popen([sys.executable, "-c", SPIN.format(os.getpid())])
             time.sleep(1.0)  # let it take its core
         try:
             for threads in args.threads:
