@@ -132,7 +132,10 @@ def _prune(current: Path) -> None:
 def discard_corrupt_entries(caching) -> None:
     """Make numba's cache (the module ``numba.core.caching``) treat an index or data file that cannot be
     read as absent: it is removed with a warning, and the function is compiled and stored again."""
-    files = caching.IndexDataCacheFile
+    files = getattr(caching, "IndexDataCacheFile", None)
+    if files is None or not all(hasattr(files, name) for name in ("_load_index", "_load_data", "_data_path")):
+        log.debug("numba %s: no IndexDataCacheFile to guard; damaged cache files are not repaired", caching.__name__)
+        return
     if getattr(files, "_discards_corrupt_entries", False):
         return
     load_index, load_data = files._load_index, files._load_data
