@@ -10,6 +10,7 @@
     sph1d reference PROBLEM [...]       the grid reference solution as a table
     sph1d info FILE.h5                  what a run's file holds: problem, config, snapshots, status, balance
     sph1d plot FILE.h5 [...]            draw a run's file against its solution (or animate its snapshots)
+    sph1d cache info|clear              where the caches are and how big; empty them
 
 Exit codes: 0 success, 2 bad input, 3 a run that went bad, 4 a file that
 could not be written (or read), 128 + the signal's number for a run stopped by
@@ -192,6 +193,9 @@ def build_parser() -> argparse.ArgumentParser:
     plot.add_argument("-o", "--output", metavar="PNG", help="figure file (default: FILE.plot.png beside FILE.h5)")
     plot.add_argument("--animate", metavar="OUT.gif|mp4", help="write an animation of every snapshot instead")
     plot.add_argument("--no-reference", action="store_true", help="draw the particles alone")
+
+    cache = sub.add_parser("cache", help="where the caches (compiled loops, reference solutions) are and how big; empty them")
+    cache.add_argument("action", choices=("info", "clear"), help="info: where and how big; clear: remove every entry")
     for name, command in sub.choices.items():
         command.epilog, command.formatter_class = EXAMPLES.get(name), argparse.RawDescriptionHelpFormatter
     return parser
@@ -227,6 +231,11 @@ def main(argv: list[str] | None = None) -> int:
             return 128 + int(getattr(signal, err.signal, signal.SIGINT))
         if isinstance(err, SimulationError):
             print(f"sph1d: a run went bad: {err}", file=sys.stderr)
+            return EXIT_RUN_FAILED
+        from sph1d.reference.errors import ReferenceSolverError
+
+        if isinstance(err, ReferenceSolverError):
+            print(f"sph1d: the grid reference solution went bad: {err}", file=sys.stderr)
             return EXIT_RUN_FAILED
         raise
     except KeyboardInterrupt as stop:
@@ -372,20 +381,29 @@ def _summary(simulation, result, config, files, draw: bool, quiet: bool, clock) 
     """Compare with the exact or reference solution, draw the figure, print the run's summary;
     returns the error of a figure that could not be written."""
     from sph1d.progress import TimeBar
+    from sph1d.reference.errors import ReferenceSolverError
+    from sph1d.verify.comparison import why_not_compared
 
     started, setting_up, stepping, watch = clock
     comparison = simulation.comparison()
     shown = result.snapshots[1:]  # every output time, as the paper draws several times on one plot
     compiled, t0 = watch.seconds, time.perf_counter()
+    ends = (simulation.scheme.left, simulation.scheme.right)
+    uncompared = "" if comparison is not None else why_not_compared(config, ends, simulation.eos)
     profiles, solving = [], ""
-    if comparison is not None and comparison.kind == "reference":
-        bar = TimeBar(config.time.t_start, max(s.t for s in shown), comparison.label, quiet=quiet)
-        profiles = comparison.profiles([s.t for s in shown], on_step=bar)
-        bar.close()
-        solving = "reference solution" + ("" if bar.steps else " (from the cache)")
-    elif comparison is not None:
-        profiles = comparison.profiles([s.t for s in shown])
-        solving = "exact solution"
+    try:
+        if comparison is not None and comparison.kind == "reference":
+            bar = TimeBar(config.time.t_start, max(s.t for s in shown), comparison.label, quiet=quiet)
+            try:
+                profiles = comparison.profiles([s.t for s in shown], on_step=bar)
+            finally:
+                bar.close()
+            solving = "reference solution" + ("" if bar.steps else " (from the cache)")
+        elif comparison is not None:
+            profiles = comparison.profiles([s.t for s in shown])
+            solving = "exact solution"
+    except (ReferenceSolverError, ValueError) as err:  # the run is good; only its yardstick failed
+        comparison, profiles, uncompared = None, [], f"the reference solution failed: {err}"
     errors = [simulation.compare(state, profile)[2] for state, profile in zip(shown, profiles)]
     comparing = time.perf_counter() - t0 - (watch.seconds - compiled)
     failed = None
@@ -415,6 +433,8 @@ def _summary(simulation, result, config, files, draw: bool, quiet: bool, clock) 
     for state, error in zip(shown, errors):
         at = f" at t = {state.t:g}" if len(shown) > 1 else ""
         print(f"  L1(rho)      {error:.4e} against the {comparison.label}{at}")
+    if uncompared:
+        print(f"  L1(rho)      no comparison: {uncompared}")
     return failed
 
 
@@ -428,6 +448,7 @@ def cmd_exact(args) -> int:
     from sph1d.stored import finite_points
 
     config = load_config(args.problem, nu=args.nu, overrides=args.set)
+    _output_file(args.output)
     solver = get_problem(config.problem.name).exact_solution(config, initial_state(config, build_eos(config)))
     if solver is None:
         raise ConfigError(f"problem {config.problem.name!r} (nu = {config.geometry.nu}) has no exact solution; try 'sph1d reference'")
@@ -435,7 +456,10 @@ def cmd_exact(args) -> int:
         raise ConfigError(f"-n {args.points}: at least 2 points are needed")
     g = config.geometry
     t = config.time.t_end if args.t is None else args.t
-    solution, omitted = finite_points(solver(np.linspace(g.r_min, g.r_max, args.points), t))
+    try:
+        solution, omitted = finite_points(solver(np.linspace(g.r_min, g.r_max, args.points), t))
+    except ValueError as err:  # a time the solution does not have
+        raise ConfigError(f"--t {t!r}: {err}") from None
     lines = [f"exact {solver.name} solution at t = {t:g}"]
     lines += [f"  {key:<29} r = {value:.10g}" for key, value in solution.jumps.items()]
     lines += [f"  {key:<29} {value:.10g}" for key, value in solution.info.items()]
@@ -454,8 +478,8 @@ def cmd_converge(args) -> int:
     config = load_config(args.problem, nu=args.nu, t_end=args.t_end, overrides=args.set)
     problem = get_problem(config.problem.name)
     n0_default, levels_default = getattr(problem, "CONVERGENCE", (max(10, config.particles.n // 4), 4))
-    n0 = args.n0 or n0_default
-    levels = args.levels or levels_default
+    n0 = n0_default if args.n0 is None else args.n0
+    levels = levels_default if args.levels is None else args.levels
     schemes = ()
     if args.grid_schemes is not None:
         from sph1d.reference import SCHEMES
@@ -544,18 +568,27 @@ def cmd_sweep(args) -> int:
 
 
 def cmd_reference(args) -> int:
+    from sph1d.engine.preflight import check_ends_apart, check_grid_steps
     from sph1d.io import write_profile_csv
     from sph1d.model.setup import physical_setup
+    from sph1d.reference import SCHEMES
     from sph1d.verify.comparison import ReferenceComparison, supports_reference
 
     config = load_config(args.problem, nu=args.nu, t_end=args.t_end, overrides=args.set)
+    _output_file(args.output)
+    if args.scheme not in SCHEMES:
+        raise ConfigError(f"--scheme {args.scheme!r} is not one of {', '.join(SCHEMES)}")
+    cells = config.problem.reference_cells if args.n is None else args.n
+    if cells < 10:
+        raise ConfigError(f"-n {cells}: at least 10 cells are needed")
     setup = physical_setup(config)
     bounds = (setup.left, setup.right)
     if not supports_reference(config, bounds, setup.eos):
         raise ConfigError("the grid reference solver supports walls, the centre and pistons with an ideal or isothermal gas")
     from sph1d.progress import TimeBar
 
-    cells = args.n or config.problem.reference_cells
+    check_ends_apart(config, setup.left, setup.right)
+    check_grid_steps(config, cells)
     comparison = ReferenceComparison(config, bounds, setup.eos, cells, args.scheme)
     bar = TimeBar(config.time.t_start, config.time.t_end, comparison.label)
     try:
@@ -567,6 +600,30 @@ def cmd_reference(args) -> int:
     if args.output:
         print(f"{comment}\nwrote {args.output}")
     return 0
+
+
+def cmd_cache(args) -> int:
+    from sph1d import caches
+
+    if args.action == "info":
+        for cache in caches.caches():
+            note = f"  ({cache.note})" if cache.note else ""
+            print(f"{cache.name:<24} {cache.directory}{note}")
+            print(f"{'':<24} {len(cache.entries)} entries, {cache.files} files, {cache.size / 1e6:.1f} MB")
+        return 0
+    for cache, files, size in caches.clear():
+        print(f"{cache.name:<24} {cache.directory}: removed {files} files, {size / 1e6:.1f} MB")
+    return 0
+
+
+def _output_file(path: str | None) -> None:
+    """Refuse (ConfigError) an -o that is a directory or lies in no directory."""
+    if path is None:
+        return
+    if Path(path).is_dir():
+        raise ConfigError(f"-o {path}: is a directory; give a file name")
+    if not Path(path).parent.is_dir():
+        raise ConfigError(f"-o {path}: {Path(path).parent} is not a directory")
 
 
 def cmd_info(args) -> int:
@@ -612,6 +669,7 @@ COMMANDS = {
     "info": cmd_info,
     "plot": cmd_plot,
     "sweep": cmd_sweep,
+    "cache": cmd_cache,
 }
 COMPILING = ("run", "converge", "paper", "reference", "sweep")  # the commands that run compiled loops
 
