@@ -173,9 +173,10 @@ def test_a_signal_stops_the_run_after_a_step_and_keeps_its_state(tmp_path, numbe
 
 
 def test_a_full_disk_gives_a_message_and_keeps_the_earlier_snapshots(tmp_path):
-    def small_disk():  # files may not grow beyond 1 MB: room for one snapshot of 4000 particles (256 kB), not two
+    def small_disk():  # files may not grow beyond 1.5 MB: room for one snapshot of 4000 particles with its
+        # restart data (512 kB, written only with room for twice that and the metadata), not two
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
-        resource.setrlimit(resource.RLIMIT_FSIZE, (1_000_000, 1_000_000))
+        resource.setrlimit(resource.RLIMIT_FSIZE, (1_500_000, 1_500_000))
 
     process = subprocess.run([*RUN, "sod", "-n", "4000", "-q", "-o", str(tmp_path), "--t-end", "0.002",
                               "--set", "time.outputs=[0.001]", "--set", "problem.compare=none"],
@@ -231,3 +232,16 @@ def test_a_study_stopped_by_a_signal_ends_with_a_message(monkeypatch, capsys):
     monkeypatch.setattr("sph1d.verify.paper.build_report", stopped)
     assert main(["paper", "-o", "unused", "--scale", "0.1"]) == 128 + signal.SIGTERM
     assert "stopped by SIGTERM at t = 0.1" in capsys.readouterr().err
+
+
+def test_a_first_run_still_going_is_read_from_its_partial_file(tmp_path):
+    from sph1d.model.initial import initial_state
+    from sph1d.model.setup import build_eos
+
+    config = sph1d.load_config("sod", n=50)
+    writer = SnapshotWriter(tmp_path / "sod.partial.h5", config)
+    writer.write(initial_state(config, build_eos(config)), 0)
+    run = read_run(tmp_path / "sod.h5")
+    assert run.status == "running" and len(run.snapshots) == 1 and run.snapshots[0].n == 50
+    with pytest.raises(FileNotFoundError):
+        read_run(tmp_path / "other.h5")

@@ -11,6 +11,7 @@ The public API::
     result = simulation.run()                 # a RunResult: final state, snapshots, balance
     result.final.density, result.snapshots    # arrays, no files
     comparison, profile, l1 = simulation.compare(result.final)   # exact or reference, L1(rho)
+    more = sph1d.restart("out/sod.h5", t_end=0.4)   # a run continued from a snapshot of its file
 
 A scheme (``sph.scheme``, :mod:`sph1d.schemes`) named in the overrides or in a TOML file sets its
 fields (a field given beside it wins); assigning ``config.sph.scheme`` changes only the name.
@@ -37,6 +38,7 @@ _LAZY = {
     "Simulation": "sph1d.engine.simulation",
     "SimulationError": "sph1d.engine.simulation",
     "run": "sph1d.engine.simulation",
+    "restart": "sph1d.engine.restart",
     "read_run": "sph1d.io",
     "Comparison": "sph1d.verify.comparison",
     "Profile": "sph1d.verify.comparison",
@@ -45,6 +47,7 @@ _LAZY = {
 _SUBPACKAGES = ("engine", "exact", "model", "reference", "sph", "verify")
 
 if TYPE_CHECKING:
+    from sph1d.engine.restart import restart
     from sph1d.engine.simulation import RunInterrupted, RunResult, Simulation, SimulationError, run
     from sph1d.io import read_run
     from sph1d.verify.comparison import Comparison, Profile, comparison_for
@@ -82,6 +85,7 @@ __all__ = [
     "default_config",
     "load_config",
     "read_run",
+    "restart",
     "run",
     "to_toml",
 ]

@@ -3,6 +3,7 @@
     sph1d list [--schemes]              the built-in problems (the named schemes and their values)
     sph1d show-config PROBLEM [...]     its full annotated config (TOML), resolved as a run would
     sph1d run PROBLEM_OR_TOML [...]     run; write OUTDIR/<name>.h5, .csv, .png
+    sph1d run --restart FILE.h5 [...]   continue a run from a snapshot of its file
     sph1d exact PROBLEM --t T [...]     the exact solution as a table
     sph1d converge PROBLEM [...]        L1(rho) and practical orders over resolutions
     sph1d paper [-o DIR]                every figure and table of the paper, and a report
@@ -66,9 +67,12 @@ def build_parser() -> argparse.ArgumentParser:
     _config_args(show, "number of particles")
 
     run = sub.add_parser("run", help="run a problem or a TOML file")
-    run.add_argument("source", metavar="PROBLEM_OR_TOML")
+    run.add_argument("source", metavar="PROBLEM_OR_TOML", nargs="?")
     _config_args(run, "number of particles")
-    run.add_argument("-o", "--outdir", default="out", help="output directory (default: out)")
+    run.add_argument("--restart", metavar="FILE.h5", help="continue the run of FILE.h5 from its last snapshot "
+                     "(or --restart-time); --t-end may take it further")
+    run.add_argument("--restart-time", type=float, metavar="T0", help="with --restart: the snapshot at time T0")
+    run.add_argument("-o", "--outdir", help="output directory (default: out; with --restart: FILE's directory)")
     run.add_argument("--no-plot", action="store_true", help="do not draw the PNG figure")
     run.add_argument("--overwrite", action="store_true",
                      help="replace an earlier run's files of the same name (when this run ends)")
@@ -195,10 +199,20 @@ def cmd_show_config(args) -> int:
 def cmd_run(args) -> int:
     from sph1d.io import RunFiles
 
-    config = load_config(args.source, nu=args.nu, n=args.n, t_end=args.t_end, overrides=args.set)
-    files = RunFiles(args.outdir, config.name, overwrite=args.overwrite)  # checked before anything compiles
+    restart = None
+    if args.restart is not None:
+        config, restart = _restart_point(args)
+        outdir = args.outdir or Path(args.restart).parent
+    elif args.source is None:
+        raise ConfigError("sph1d run: give a problem, a TOML file or --restart FILE.h5")
+    elif args.restart_time is not None:
+        raise ConfigError("--restart-time needs --restart FILE.h5")
+    else:
+        config = load_config(args.source, nu=args.nu, n=args.n, t_end=args.t_end, overrides=args.set)
+        outdir = args.outdir or "out"
+    files = RunFiles(outdir, config.name, overwrite=args.overwrite)  # checked before anything compiles
     try:
-        code, message = _run_into(files, config, args)
+        code, message = _run_into(files, config, args, restart)
     finally:
         placed = files.finish()
     if placed:
@@ -208,24 +222,55 @@ def cmd_run(args) -> int:
     return code
 
 
-def _run_into(files, config, args) -> tuple[int, str]:
-    """Run ``config``, writing its snapshots, CSV and figure under the partial names of ``files``;
-    -> (exit code, message for stderr)."""
+def _restart_point(args):
+    """-> (config, (RunFile, index of the snapshot)) for ``--restart FILE.h5`` (ConfigError if it cannot be)."""
+    from sph1d.engine.restart import snapshot_index
+    from sph1d.io import read_run
+
+    given = [flag for flag, value in (("a problem", args.source), ("-n", args.n), ("--nu", args.nu), ("--set", args.set))
+             if value]
+    if given:
+        raise ConfigError(f"--restart takes the configuration from its file; {', '.join(given)} cannot be given with it "
+                          "(--t-end can)")
+    if not Path(args.restart).is_file():
+        raise ConfigError(f"--restart {args.restart}: no such file")
+    run_file = read_run(args.restart)
+    k = snapshot_index(run_file, args.restart_time)
+    config = run_file.config
+    if args.t_end is not None:
+        config.time.t_end = args.t_end
+    return config, (run_file, k)
+
+
+def _run_into(files, config, args, restart=None) -> tuple[int, str]:
+    """Run ``config`` (or continue ``restart``, a run file and the index of a snapshot), writing its
+    snapshots, CSV and figure under the partial names of ``files``; -> (exit code, message for stderr)."""
     from sph1d.engine.simulation import RunInterrupted, Simulation, SimulationError
     from sph1d.io import OutputError, SnapshotWriter, write_particles_csv
+    from sph1d.provenance import Provenance
 
-    simulation = Simulation(config)
-    writer = SnapshotWriter(files.h5, config)
+    if restart is None:
+        simulation, origin = Simulation(config), ""
+    else:
+        run_file, k = restart
+        simulation = Simulation.from_snapshot(run_file, time=run_file.snapshots[k].t, t_end=args.t_end)
+        origin = f"{Path(args.restart).resolve()} at t = {run_file.snapshots[k].t!r}"
+    provenance = Provenance(threads=simulation.stepper.threads, restarted_from=origin)
+    writer = SnapshotWriter(files.h5, simulation.config, provenance=provenance, continues=restart)
     progress = _Progress(config, quiet=args.quiet)
+
+    def on_snapshot(state, step):
+        writer.write(state, step, simulation.checkpoint())
+
     try:
-        result = simulation.run(on_snapshot=writer.write, on_step=progress.step)
+        result = simulation.run(on_snapshot=on_snapshot, on_step=progress.step)
     except RunInterrupted as err:
         progress.close()
         number = 128 + int(getattr(signal, err.signal, signal.SIGINT))
         try:
             state = err.last_state
             if state.t > writer.last_t:
-                writer.write(state, err.step)
+                writer.write(state, err.step, simulation.checkpoint())
             write_particles_csv(files.partial[".csv"], state)
             writer.close(f"interrupted: {err}")
         except (OutputError, OSError) as failed:
@@ -270,6 +315,8 @@ def _summary(simulation, result, config, files, draw: bool) -> None:
     profiles = comparison.profiles([s.t for s in shown]) if comparison is not None else []
     final, b = result.final, result.balance
     print(f"{config.name}: {config.particles.n} particles, nu = {config.geometry.nu}, t = {final.t:g}")
+    if result.snapshots[0].t > config.time.t_start:
+        print(f"  restarted    from t = {result.snapshots[0].t:g}")
     s = config.sph
     print(f"  scheme       {s.scheme}: {s.formulation}, {s.viscosity} viscosity, conductivity {s.conductivity:g}, "
           f"{simulation.energy_update} energy update")

@@ -4,14 +4,37 @@ run's files.
 HDF5 layout (one file per run)::
 
     /                      attrs: code_version, problem, config (resolved TOML), status
+    /provenance            attrs: the code, tools, machine, command and times of the run
+                           (sph1d.provenance); subgroup previous: the provenance of the
+                           file a restarted run continued from
+    /inputs/<field>        a table the run read from a file (a piston's t,U CSV), attrs
+                           source, sha256; the config holds it inline
     /snapshots/000000      attrs: t, step; datasets position, velocity, density,
                            pressure, specific_internal_energy, sound_speed, mass,
                            smoothing_length
+    /snapshots/000000/restart   what the run needs besides the particles to continue
+                           bit for bit from the snapshot (sph1d.engine.restart.Checkpoint):
+                           attrs stepper, steps, particle_steps, work, limits, left, right
+                           (the ends' path state); datasets: the stepper's arrays
     /snapshots/000001 ...
 
+Restart: ``sph1d run --restart FILE.h5 [--restart-time T0] [--t-end T]`` or
+``Simulation.from_snapshot(FILE.h5, time=T0, t_end=T).run()`` continues the
+run from a snapshot (by default the last): the result is bit for bit the one
+of the uninterrupted run with an output at T0.  The new file starts with
+the snapshots up to T0 of the old one, so that it reads as the whole run.
+
+Provenance: ``/provenance`` records the sph1d version, the hash of the
+package's sources and the git commit, the Python, numpy, numba, h5py and
+scipy versions, the command line, host, CPU, threads, start and end time,
+wall time, steps and warnings (:mod:`sph1d.provenance`); a table read from
+a file is stored inline in ``config`` and in ``/inputs``, so the stored
+configuration reruns, and restarts, without that file.
+
 The file is open only while a snapshot is written and closed in between, so
-another process can read it while the run goes on (:func:`read_run` waits
-out the moment of a write), and a run that stops early leaves every
+another process can read it while the run goes on, with HDF5's default
+settings (:func:`read_run` waits out the moment of a write, and reads the
+partial file of a first run still going), and a run that stops early leaves every
 snapshot before it readable; ``status`` says ``running``, ``complete``,
 ``interrupted: ...`` or ``failed: ...``.
 
@@ -27,11 +50,12 @@ from __future__ import annotations
 import csv
 import errno
 import fcntl
+import json
 import os
 import resource
 import shutil
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import h5py
@@ -39,6 +63,8 @@ import numpy as np
 
 from sph1d._version import __version__
 from sph1d.config import Config, ConfigError, from_toml_text, to_toml
+from sph1d.engine.restart import Checkpoint
+from sph1d.provenance import Provenance, embed_tables
 from sph1d.state import STANDARD_NAMES, ParticleState
 
 PARTICLE_COLUMNS = ("r", "rho", "u", "p", "e", "m", "h")
@@ -159,31 +185,60 @@ class SnapshotWriter:
     The file is opened for each snapshot and closed after it, so that
     readers can open it between snapshots and a failure leaves the
     snapshots before it intact.
+
+    Parameters
+    ----------
+    path : path
+        The file (created; an existing one is replaced).
+    config : Config
+        The run's configuration (stored with its file tables inline, :func:`sph1d.provenance.embed_tables`).
+    provenance : Provenance, optional
+        The run's record (default: one made here, one thread); finished and stored by :meth:`close`.
+    continues : (RunFile, int), optional
+        A restarted run: the file it continues and the index of the snapshot; the snapshots up to it
+        are copied first, and that file's provenance is kept as ``/provenance/previous``.
     """
 
-    def __init__(self, path: str | Path, config: Config):
+    def __init__(self, path: str | Path, config: Config, *, provenance: Provenance | None = None,
+                 continues: tuple[RunFile, int] | None = None):
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self.count = 0
         self.last_t = -np.inf
+        self.last_step = 0
         self.closed = False
+        self.provenance = provenance if provenance is not None else Provenance()
+        stored, tables = embed_tables(config)
         try:
             with h5py.File(self.path, "w") as fh:
                 fh.attrs["code_version"] = __version__
                 fh.attrs["problem"] = config.problem.name
-                fh.attrs["config"] = to_toml(config, comments=False)
+                fh.attrs["config"] = to_toml(stored, comments=False)
                 fh.attrs["status"] = "running"
+                _write_record(fh.create_group("provenance"), self.provenance.record)
+                if continues is not None and continues[0].provenance:
+                    _write_record(fh["provenance"].create_group("previous"), continues[0].provenance)
+                inputs = fh.create_group("inputs")
+                for name, table in tables.items():
+                    data = inputs.create_dataset(name, data=np.array(table["table"], dtype=float))
+                    data.attrs["source"], data.attrs["sha256"] = table["source"], table["sha256"]
                 fh.create_group("snapshots")
         except OSError as err:
             raise OutputError(f"could not create {self.path}: {err.strerror or err}") from None
+        if continues is not None:
+            earlier, last = continues
+            for k in range(last + 1):
+                self.write(earlier.snapshots[k], earlier.steps[k], earlier.checkpoints[k])
 
-    def write(self, state: ParticleState, step: int) -> None:
-        """Append one snapshot; it is on disk when this returns (OutputError if it cannot be).
+    def write(self, state: ParticleState, step: int, checkpoint: Checkpoint | None = None) -> None:
+        """Append one snapshot (and what a restart from it needs); it is on disk when this returns
+        (OutputError if it cannot be).
 
         The room for it is checked first: HDF5 does not recover from a write
         that fails for want of space (the file, and the process, may not survive it).
         """
-        need = 2 * sum(np.asarray(v).nbytes for v in state.as_dict().values()) + SNAPSHOT_OVERHEAD
+        arrays = [*state.as_dict().values(), *(checkpoint.arrays.values() if checkpoint is not None else ())]
+        need = 2 * sum(np.asarray(v).nbytes for v in arrays) + SNAPSHOT_OVERHEAD
         room = _room(self.path)
         if room < need:
             raise OutputError(f"could not write snapshot {self.count} (t = {state.t:.6g}) to "
@@ -195,21 +250,26 @@ class SnapshotWriter:
                 group.attrs["step"] = step
                 for name, values in state.as_dict().items():
                     group.create_dataset(name, data=values)
+                if checkpoint is not None:
+                    _write_checkpoint(group.create_group("restart"), checkpoint)
         except OSError as err:
             raise OutputError(f"could not write snapshot {self.count} (t = {state.t:.6g}) to {self.path}: "
                               f"{err.strerror or err}") from None
         self.count += 1
         self.last_t = state.t
+        self.last_step = step
 
-    def close(self, status: str = "complete") -> None:
-        """Record the final status (once)."""
+    def close(self, status: str = "complete", steps: int | None = None) -> None:
+        """Record the final status and the provenance's end (once); ``steps`` default: the last snapshot's."""
         if not self.closed:
             self.closed = True
+            record = self.provenance.finish(self.last_step if steps is None else steps)
             if _room(self.path) < SNAPSHOT_OVERHEAD:
                 raise OutputError(f"could not record the status of {self.path}: no room left")
             try:
                 with _open_h5(self.path, "a", WRITER_WAIT) as fh:
                     fh.attrs["status"] = status
+                    _write_record(fh["provenance"], record)
             except OSError as err:
                 raise OutputError(f"could not record the status of {self.path}: {err.strerror or err}") from None
 
@@ -223,25 +283,88 @@ class SnapshotWriter:
 
 @dataclass
 class RunFile:
-    """The contents of a run's HDF5 file."""
+    """The contents of a run's HDF5 file: ``steps[k]`` is the step of ``snapshots[k]``, ``checkpoints[k]``
+    what a restart from it needs (None in a file of an earlier version); ``provenance`` the record of
+    :mod:`sph1d.provenance` (``previous``: that of the file a restart continued); ``inputs`` the tables read."""
 
     config: Config
     snapshots: list[ParticleState]
     code_version: str
     status: str
+    steps: list[int] = field(default_factory=list)
+    checkpoints: list[Checkpoint | None] = field(default_factory=list)
+    provenance: dict = field(default_factory=dict)
+    inputs: dict[str, np.ndarray] = field(default_factory=dict)
 
 
 def read_run(path: str | Path, wait: float = 5.0) -> RunFile:
     """Read every snapshot and the resolved configuration of a run file (also of a run still writing it:
-    up to ``wait`` seconds are spent waiting for a snapshot being written)."""
-    with _open_h5(Path(path), "r", wait) as fh:
+    up to ``wait`` seconds are spent waiting for a snapshot being written).
+
+    If ``<name>.h5`` does not exist but ``<name>.partial.h5`` does (a first run still going, or killed),
+    that is read; its status says ``running``.
+    """
+    path = Path(path)
+    partial = path.with_name(f"{path.stem}.partial{path.suffix}")
+    if not path.exists() and partial.exists():
+        path = partial
+    with _open_h5(path, "r", wait) as fh:
         config = from_toml_text(fh.attrs["config"], source=str(path))
-        snapshots = []
+        snapshots, steps, checkpoints = [], [], []
         for key in sorted(fh["snapshots"]):
             group = fh["snapshots"][key]
             arrays = {short: np.array(group[long]) for short, long in STANDARD_NAMES.items()}
             snapshots.append(ParticleState(t=float(group.attrs["t"]), **arrays))
-        return RunFile(config, snapshots, str(fh.attrs["code_version"]), str(fh.attrs["status"]))
+            steps.append(int(group.attrs["step"]))
+            checkpoints.append(_read_checkpoint(group["restart"]) if "restart" in group else None)
+        provenance = _read_record(fh["provenance"]) if "provenance" in fh else {}
+        inputs = {name: np.array(data) for name, data in fh["inputs"].items()} if "inputs" in fh else {}
+        return RunFile(config, snapshots, str(fh.attrs["code_version"]), str(fh.attrs["status"]), steps, checkpoints,
+                       provenance, inputs)
+
+
+def _write_checkpoint(group: h5py.Group, checkpoint: Checkpoint) -> None:
+    group.attrs["stepper"] = checkpoint.stepper
+    group.attrs["steps"] = checkpoint.steps
+    group.attrs["particle_steps"] = checkpoint.particle_steps
+    group.attrs["work"] = checkpoint.work
+    group.attrs["limits"] = json.dumps(checkpoint.limits)
+    for side, values in checkpoint.boundaries.items():
+        group.attrs[side] = np.array(values, dtype=float)
+    for name, values in checkpoint.arrays.items():
+        group.create_dataset(name, data=values)
+
+
+def _read_checkpoint(group: h5py.Group) -> Checkpoint:
+    a = group.attrs
+    return Checkpoint(str(a["stepper"]), {name: np.array(data) for name, data in group.items()}, int(a["steps"]),
+                      int(a["particle_steps"]), float(a["work"]), json.loads(a["limits"]),
+                      {side: tuple(float(v) for v in a[side]) for side in ("left", "right") if side in a})
+
+
+def _write_record(group: h5py.Group, record: dict) -> None:
+    """A dict as attributes (a list of strings as a string array), a dict in it as a subgroup."""
+    for key, value in record.items():
+        if isinstance(value, dict):
+            _write_record(group.require_group(key), value)
+        elif isinstance(value, list):
+            group.attrs[key] = np.array(value, dtype=h5py.string_dtype())
+        else:
+            group.attrs[key] = value
+
+
+def _read_record(group: h5py.Group) -> dict:
+    record = {}
+    for key, value in group.attrs.items():
+        if isinstance(value, np.ndarray):
+            record[key] = [v.decode() if isinstance(v, bytes) else str(v) for v in value]
+        elif isinstance(value, bytes):
+            record[key] = value.decode()
+        else:
+            record[key] = value.item() if isinstance(value, np.generic) else value
+    for key, sub in group.items():
+        record[key] = _read_record(sub)
+    return record
 
 
 def _room(path: Path) -> int:

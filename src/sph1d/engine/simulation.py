@@ -11,7 +11,9 @@ ordered and inside the walls; a run that goes bad raises
 snapshots before it have been handed out.  SIGINT (Ctrl-C) or SIGTERM during
 :meth:`Simulation.run` ends the step under way and raises
 :class:`RunInterrupted` with that step's state (a second Ctrl-C stops at
-once).
+once).  :meth:`Simulation.checkpoint` gives what a snapshot must keep to
+continue the run bit for bit, :meth:`Simulation.from_snapshot` continues it
+(:mod:`sph1d.engine.restart`).
 
 Energy balance: E(t) = sum m (u^2/2 + e) changes only by the work W of
 moving boundaries (pistons), computed from the ghost forces; the reported
@@ -179,6 +181,25 @@ class Simulation:
                                     parallel_from=engine.parallel_from)
         self.initial = self.state.copy()
         self._check(self.state, 0)
+        self._resume = None  # a Checkpoint to continue from (from_snapshot)
+        self._progress = (0, 0, 0.0, {})  # steps, particle steps, boundary work, limits: so far
+
+    @classmethod
+    def from_snapshot(cls, source, *, time: float | None = None, t_end: float | None = None, **kwargs) -> "Simulation":
+        """The run of a file's snapshot, continued: see :func:`sph1d.engine.restart.from_snapshot`."""
+        from sph1d.engine.restart import from_snapshot
+
+        return from_snapshot(cls, source, time=time, t_end=t_end, **kwargs)
+
+    def checkpoint(self):
+        """What the run needs besides the particles to go on bit for bit from its present state
+        (during :meth:`run`, e.g. in ``on_snapshot``, or after it): a :class:`~sph1d.engine.restart.Checkpoint`."""
+        from sph1d.engine.restart import Checkpoint
+
+        steps, particle_steps, work, limits = self._progress
+        ends = {"left": self.scheme.left, "right": self.scheme.right}
+        return Checkpoint(self.stepper.name, self.stepper.checkpoint(), steps, particle_steps, work, dict(limits),
+                          {side: tuple(b.path_state()) for side, b in ends.items()})
 
     # -- the loop ------------------------------------------------------------------
 
@@ -192,24 +213,29 @@ class Simulation:
         ``on_step(state, dt, step)`` after every step (every substep of block steps, whose
         particles are synchronised only at the output times).  With ``stop_on_signal`` (and in
         the main thread) SIGINT and SIGTERM stop the run after the step under way
-        (:class:`RunInterrupted`)."""
+        (:class:`RunInterrupted`).  A run continued from a snapshot (:meth:`from_snapshot`) does not
+        hand out its first state again; its counters go on from the snapshot's."""
         with _StopOnSignal(stop_on_signal) as stop:
             return self._run(on_snapshot, on_step, stop)
 
     def _run(self, on_snapshot, on_step, stop: _StopOnSignal) -> RunResult:
         cfg = self.config.time
-        times = sorted({t for t in cfg.outputs if t > cfg.t_start} | {cfg.t_end})
+        state = self.state
+        times = sorted({t for t in cfg.outputs if t > state.t} | {cfg.t_end})
         dt_floor = cfg.dt_min * (cfg.t_end - cfg.t_start)
         left, right, stepper = self.scheme.left, self.scheme.right, self.stepper
-        state = self.state
-        mass0, energy0 = state.total_mass(), state.total_energy()
-        work = 0.0
-        steps = particle_steps = 0
-        limits: dict[str, int] = {}
+        mass0, energy0 = self.initial.total_mass(), self.initial.total_energy()
+        resume, self._resume = self._resume, None
+        if resume is None:
+            work, steps, particle_steps, limits = 0.0, 0, 0, {}
+            stepper.start(state, self.rates)
+        else:
+            work, steps, particle_steps, limits = resume.work, resume.steps, resume.particle_steps, dict(resume.limits)
+            stepper.restore(state, resume.arrays)
+        self._progress = (steps, particle_steps, work, limits)
         snapshots = [state.copy()]
-        if on_snapshot:
+        if on_snapshot and resume is None:
             on_snapshot(snapshots[-1], steps)
-        stepper.start(state, self.rates)
         started = time.perf_counter()
 
         def progress(current, dt, k):
@@ -241,6 +267,7 @@ class Simulation:
                 if right.moving:
                     work += done.work_right
                 state = done.state
+                self._progress = (steps, particle_steps, work, limits)
                 if stop.received:
                     raise RunInterrupted(f"stopped by {stop.received} at t = {state.t:.6g}, step {steps}",
                                          signal=stop.received, t=state.t, step=steps, last_state=state.copy())

@@ -12,7 +12,13 @@ contract:
    ``t_next`` when it reaches it, calls ``on_step(state, dt, k)`` after each
    of its k = 1, 2, ... (sub)steps, and returns an :class:`Advance`; a step
    that fails raises :class:`StepCollapse` or :class:`StepChecksFailed`
-   (or ArithmeticError, ValueError), leaving the state before it intact.
+   (or ArithmeticError, ValueError), leaving the state before it intact;
+4. ``checkpoint()`` returns what its next advance depends on besides the
+   particles (a dict of arrays: the rates, for the leapfrog the rates of
+   the closing kick that made the velocities; for block steps every
+   particle's rates and the ring width), and ``restore(state, arrays)``
+   takes the particles and such a dict in place of ``start``: the advances
+   that follow are bit for bit those that would have followed the checkpoint.
 
 - :class:`PlainStepper`: the readable reference, the integrator of
   :mod:`sph1d.engine.integrators` calling :meth:`SPHScheme.rates`.
@@ -108,6 +114,17 @@ class GlobalStepper:
 
     def start(self, state: ParticleState, rates: Rates) -> None:
         self.state, self.rates = state, rates
+
+    def checkpoint(self) -> dict[str, np.ndarray]:
+        """The rates of the present state (copies; absent optional fields left out)."""
+        rates = self.rates
+        return {name: np.array(value, dtype=float) for name, value in vars(rates).items() if value is not None}
+
+    def restore(self, state: ParticleState, arrays: dict[str, np.ndarray]) -> None:
+        """Take ``state`` and the rates of :meth:`checkpoint`."""
+        values = {name: (float(value) if np.ndim(value) == 0 else np.array(value, dtype=float))
+                  for name, value in arrays.items()}
+        self.start(state, Rates(**values))
 
     def time_step(self, state: ParticleState, rates: Rates) -> StepLimit:
         raise NotImplementedError
@@ -346,6 +363,20 @@ class BlockStepper:
         W.Q[QPR] = 0.0
         W.E[:] = W.S
         self.t = state.t
+
+    def checkpoint(self) -> dict[str, np.ndarray]:
+        """Every particle's rates (as the next top step's levels and kicks read them) and the ring width."""
+        return {"Q": self.work.Q.copy(), "ring": np.array(self.ring)}
+
+    def restore(self, state: ParticleState, arrays: dict[str, np.ndarray]) -> None:
+        """Take a synchronised state and the arrays of :meth:`checkpoint`."""
+        W = self.work
+        for row, name in enumerate(STATE_ROWS):
+            W.S[row] = getattr(state, name)
+        W.Q[:] = arrays["Q"]
+        W.E[:] = W.S
+        self.t = state.t
+        self.ring = int(arrays["ring"])
 
     @property
     def rates(self) -> Rates:

@@ -36,7 +36,9 @@ class Boundary:
     1. ``name``: registry key; ``ghosts``: ghost kind (NO_GHOSTS, MIRROR, PERIODIC);
     2. ``moving``: True if the boundary does work on the gas;
     3. ``position(t)``, ``velocity(t)``;
-    4. ``check(nu, side)`` raises ValueError if it cannot be used there.
+    4. ``check(nu, side)`` raises ValueError if it cannot be used there;
+    5. ``path_state()``: the numbers its position depends on besides t (a tuple of floats, empty for most),
+       ``restore_path(values)`` sets them (a restart continues the same path).
     """
 
     name = ""
@@ -54,6 +56,12 @@ class Boundary:
 
     def check(self, nu: int, side: str) -> None:
         """Raise ValueError if this boundary is not allowed on ``side`` for geometry nu."""
+
+    def path_state(self) -> tuple[float, ...]:
+        return ()
+
+    def restore_path(self, values) -> None:
+        """Set what :meth:`path_state` returned."""
 
     def __repr__(self):
         return f"{type(self).__name__}(x0={self.x0:g})"
@@ -151,6 +159,18 @@ class Piston(Boundary):
 
     def velocity(self, t):
         return float(self._u(t))
+
+    @property
+    def table(self) -> list[list[float]] | None:
+        """The (t, U) rows of a tabulated velocity (None for a callable)."""
+        return None if self._table is None else self._table.tolist()
+
+    def path_state(self):
+        """(t, x): the last point of the quadrature of a callable velocity (each position continues from it)."""
+        return self._last
+
+    def restore_path(self, values):
+        self._last = (float(values[0]), float(values[1]))
 
     def position(self, t):
         if self._path is not None:

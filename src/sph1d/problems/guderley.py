@@ -11,6 +11,8 @@ and brings the reflected shock to the piston at t = 0.78958 (the paper:
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from sph1d.config import Config
@@ -26,7 +28,8 @@ PARAMETERS = {
                          lambda v: None if v is None or (isinstance(v, (int, float)) and v > 0) else "must be > 0"),
 }
 
-TABLE_POINTS = 400
+TABLE_SPACING = 0.7 / 399  # the time between the knots of the piston's table (400 knots to t = 0.7)
+TABLE_BLOCK = 100  # knots per call of the exact path
 
 
 def default_config(nu: int) -> Config:
@@ -62,15 +65,19 @@ def exact_solution(config: Config, initial):
 
 def piston(config: Config, side: str):
     """(velocity, position) of the exact piston, tabulated once as a cubic Hermite spline."""
-    return tabulated_path(_solver(config).piston, config.time.t_start, config.time.t_end, TABLE_POINTS)
+    return tabulated_path(_solver(config).piston, config.time.t_start, config.time.t_end, TABLE_SPACING, TABLE_BLOCK)
 
 
-def tabulated_path(path, t_start: float, t_end: float, points: int):
-    """A smooth path r(t) with r' = U(t) from its values at ``points`` times (Hermite interpolation)."""
+def tabulated_path(path, t_start: float, t_end: float, spacing: float, block: int):
+    """A smooth path r(t) with r' = U(t) from its values at the knots t_start + k * spacing up to t_end or
+    beyond (Hermite interpolation).  The knots do not depend on t_end, only their number, and ``path`` is
+    called on fixed blocks of them (a solver's iterations may run over the whole array it is given), so a
+    run continued to a later t_end moves its piston exactly as a run to that time did."""
     from scipy.interpolate import CubicHermiteSpline
 
-    times = np.linspace(t_start, t_end, points)
-    r, u = path(times)
+    count = max(2, math.ceil((t_end - t_start) / spacing - 1e-9) + 1)
+    times = t_start + spacing * np.arange(block * math.ceil(count / block))
+    r, u = (np.concatenate(values) for values in zip(*(path(times[k:k + block]) for k in range(0, times.size, block))))
     spline = CubicHermiteSpline(times, r, u)
     velocity = spline.derivative()
     return (lambda t: float(velocity(t))), (lambda t: float(spline(t)))

@@ -23,7 +23,8 @@ PARAMETERS = {
                        lambda v: None if isinstance(v, (int, float)) and 0.0 < v < 1.0 else "must be in (0, 1)"),
 }
 
-TABLE_POINTS = 200
+TABLE_SPACING = 0.3992 / 199  # the time between the knots of the piston's table (200 knots from -0.4 to -0.0008)
+TABLE_BLOCK = 40  # knots per call of the exact path
 
 
 def default_config(nu: int) -> Config:
@@ -66,4 +67,4 @@ def sound_speed(config: Config):
 
 def piston(config: Config, side: str):
     """(velocity, position) of the exact piston, tabulated once as a cubic Hermite spline."""
-    return tabulated_path(_solver(config).piston, config.time.t_start, config.time.t_end, TABLE_POINTS)
+    return tabulated_path(_solver(config).piston, config.time.t_start, config.time.t_end, TABLE_SPACING, TABLE_BLOCK)
