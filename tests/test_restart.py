@@ -84,7 +84,7 @@ SLOW_CASES = {
     "sod-threads-2": ("sod", 0, ("engine.threads=2", "engine.parallel_from=10")),
     "sedov-block-threads-2": ("sedov", 2, ("engine.threads=2", "engine.parallel_from=10")),
     "noh-compatible": ("noh", 2, ("sph.energy='compatible'",)),
-    "sod-paper-scheme": ("sod", 2, ("sph.scheme='paper'",)),
+    "noh-plane-continuity": ("noh", 0, ("sph.density='continuity'",)),
     **{f"{name}-nu{nu}": (name, nu, ()) for name, module in sph1d.PROBLEMS.items() for nu in module.GEOMETRIES},
 }
 
