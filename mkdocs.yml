@@ -13,7 +13,6 @@ theme:
   features:
     - navigation.sections
     - navigation.top
-    - navigation.indexes
     - content.code.copy
     - search.highlight
   palette:
@@ -27,6 +26,9 @@ theme:
       toggle:
         icon: material/weather-sunny
         name: light mode
+
+extra_css:
+  - stylesheets/extra.css
 
 markdown_extensions:
   - admonition
