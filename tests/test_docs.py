@@ -95,6 +95,7 @@ def test_mentions_of_pages_become_links():
     linked = site_hooks.link_mentions(text, "guide/schemes.md", pages)
     assert "[docs/engine.md](../engine.md)" in linked and "[`docs/speed.md`](../speed.md)" in linked
     assert "not docs/none.md" in linked and linked.endswith("\n    docs/engine.md in code")
+    assert site_hooks.on_page_content("a :class:<code>Profile</code> :func:x", None, None, None) == "a <code>Profile</code> :func:x"
 
 
 class _Page(HTMLParser):

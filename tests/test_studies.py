@@ -1,4 +1,4 @@
-"""The convergence command and the report builder, on small configurations."""
+"""The convergence command, on small configurations (the report builder: tests/test_paper_report.py)."""
 
 import csv
 
@@ -8,7 +8,6 @@ import pytest
 
 import sph1d
 from sph1d.cli import main
-from sph1d.verify.paper import build_report
 from sph1d.verify.studies import convergence_study, level_configs, resolutions
 
 
@@ -50,19 +49,3 @@ def test_grid_schemes_on_the_same_chart():
     # first-order Godunov is less accurate than MUSCL at the same number of cells
     assert all(g > m for g, m in zip(study.grid_errors["godunov"], study.grid_errors["muscl"]))
     assert study.l1[1] < study.l1[0]
-
-
-def test_report_builder_on_a_tiny_configuration(tmp_path):
-    small_sedov = ["geometry.r_max=5.0", "time.t_end=0.1", "initial.regions=[{r_max=0.1, density=1.0, "
-                   "specific_internal_energy=1e7}, {r_max=5.0, density=1.0, specific_internal_energy=0.0}]"]
-    sections, seconds = build_report(tmp_path, scale=0.04, grid_schemes=("godunov",), levels=2,
-                                     overrides={"sedov": small_sedov, "blast": ["problem.reference_cells=1024"]},
-                                     sedov_floor=500)
-    assert len(sections) == 6
-    text = (tmp_path / "report.md").read_text()
-    for needle in ("Woodward", "1.6 %", "0.5958", "Reproduce: `sph1d run noh`", "α_1"):
-        assert needle in text
-    html = (tmp_path / "report.html").read_text()
-    for section in sections:
-        for figure in section.figures:
-            assert (tmp_path / figure).stat().st_size > 0 and f"src='{figure}'" in html

@@ -16,7 +16,8 @@ once (in the registries) and the README's sections are not copied:
 
 An unknown directive or README section stops the build.  After that, every
 mention of a page of docs/ (``docs/engine.md``, with or without backticks)
-outside code becomes a link to that page.
+outside code becomes a link to that page, and the Sphinx roles of the
+docstrings (``:class:`Simulation` ``) are shown as plain code.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ from pathlib import Path
 
 DIRECTIVE = re.compile(r"<!--\s*sph1d:(?P<what>[\w-]+)(?:\s+(?P<arg>[^>]*?))?\s*-->")
 MENTION = re.compile(r"(?<!\]\()(?<![\[/\w])(?P<tick>`?)docs/(?P<page>[\w/-]+\.md)(?P=tick)")
+ROLE = re.compile(r":(?:func|class|mod|meth|data|attr|exc|obj):(?=<code>)")
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -198,3 +200,7 @@ def on_page_markdown(markdown: str, page, config, files) -> str:
     markdown = DIRECTIVE.sub(replace, markdown)
     pages = {f.src_uri for f in files if f.src_uri.endswith(".md")}
     return link_mentions(markdown, page.file.src_uri, pages)
+
+
+def on_page_content(html: str, page, config, files) -> str:
+    return ROLE.sub("", html)

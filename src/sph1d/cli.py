@@ -363,8 +363,8 @@ def cmd_paper(args) -> int:
     sections, total = build_report(args.outdir, scale=args.scale)
     for section in sections:
         print(f"{section.title}  ({section.seconds:.0f} s)")
-        for what, paper, ours in section.rows:
-            print(f"  {what:<44} paper: {paper:<26} sph1d: {ours}")
+        for what, paper, ours, comment in section.rows:
+            print(f"  {what:<44} paper: {paper:<26} sph1d: {ours}" + (f"  ({comment})" if comment else ""))
     print(f"wrote {Path(args.outdir) / 'report.md'}, {Path(args.outdir) / 'report.html'} in {total:.0f} s")
     return 0
 

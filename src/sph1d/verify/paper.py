@@ -2,35 +2,48 @@
 
 :func:`build_report` runs each of the paper's problems with sph1d's defaults
 (``scale`` < 1 shrinks every particle count, for a quick look or a test),
-draws the paper's kind of figure, and writes ``report.md`` and ``report.html``
-with, for each problem, the paper's statement and number beside the measured
-one and the command that reproduces it.
+draws the paper's kind of figure with a caption, and writes ``report.md``
+and ``report.html`` (:mod:`sph1d.verify.report`): for each problem the
+paper's statement or number beside the measured one, a comment where they
+differ, the commands that repeat it with the time each took here, and the
+version, machine, date and command that made the report.  The paper's
+numbers are kept as data in :data:`PAPER`.
 """
 
 from __future__ import annotations
 
-import html
+import math
+import shlex
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from sph1d.config import Config, apply_overrides
 from sph1d.problems import load_config
+from sph1d.verify.report import NOT_RESOLVED, Command, Figure, Provenance, Row, Section, number, write_html, write_markdown
 from sph1d.verify.studies import convergence_study, write_convergence_csv
 
+TITLE = "Zubov & Lebedev, reproduced by sph1d"
+GRID_SCHEMES = ("godunov", "muscl", "ppm", "lagrange2")
 
-@dataclass
-class Section:
-    """One problem of the report: its rows (what, paper, sph1d), figures and command."""
-
-    title: str
-    command: str
-    rows: list[tuple[str, str, str]] = field(default_factory=list)
-    figures: list[str] = field(default_factory=list)
-    notes: str = ""
-    seconds: float = 0.0
+# What the paper states, with its figure or table (Zubov & Lebedev, the sections of each problem)
+PAPER = {
+    "orders": (0.97, 0.92, 0.98, 0.96, 0.87),   # the table of practical orders, N = 250 ... 8000
+    "order_range": (0.87, 0.98),                 # "approximately 0.87-0.98 on non-smooth solutions"
+    "particles_per_cell": (2.0, 4.0),            # SPH needs 2-4 times more particles than Lagrangian cells
+    "blast_sizes": (250, 8000),                  # Fig. 1
+    "sod_n": 300,                                # Fig. 3
+    "sedov_hot_particles": 100,                  # particles in the hot ball r < 0.1
+    "sedov_energy_percent": 1.6,                 # the total-energy imbalance
+    "noh_sizes": (500, 2500),                    # Fig. 5
+    "guderley_times": (0.5958, 0.7895),          # focusing; the reflected shock at the piston
+    "homothermal_times": (-0.4, 0.0),            # start; focusing
+}
+ORDER_TOLERANCE = 0.05  # a measured order further than this from the paper's is commented
+SEDOV_SHOCK_FOOT = 1.5  # density that marks the foot of the point explosion's shock (1 ahead, 6 behind)
+NOH_SHOCK_FOOT = 32.0   # ... of Noh's shock (16 ahead, 64 behind)
+GUDERLEY_SHOCK_FOOT = 2.5  # ... of Guderley's converging shock (1 ahead, 4 behind)
 
 
 def _scaled(config: Config, scale: float, n: int | None = None, floor: int = 20) -> Config:
@@ -45,84 +58,300 @@ def _run(config: Config):
     return simulation, simulation.run()
 
 
-def _figure(outdir: Path, name: str, states, references, fields=None, xlabel="r") -> str:
+def _command(words: list[str], overrides=()) -> str:
+    return shlex.join(words + [w for o in overrides for w in ("--set", o)])
+
+
+def _figure(outdir: Path, name: str, caption: str, states, references, fields=None, xlabel="r") -> Figure:
     from sph1d.plotting import profile_figure
 
     profile_figure(states, references, fields=fields, xlabel=xlabel).savefig(outdir / name)
-    return name
+    return Figure(name, caption)
+
+
+def _scale_note(scale: float) -> str:
+    return (f"Scale {scale:g}: every particle count is {scale:g} of the paper's, so these numbers are not the paper's "
+            "and the comments compare only what does not depend on the size." if scale < 1.0 else "")
+
+
+def _particles_per_cell(n: list[int], sph: list[float], grid: list[float]) -> list[float]:
+    """For each SPH error, N_SPH / N_cells of the grid scheme with the same error (log-log interpolation in the
+    grid's measured range; NaN outside it)."""
+    log_n, log_e = np.log(np.asarray(n, float)), np.log(np.asarray(grid, float))
+    order = np.argsort(log_e)
+    ratios = []
+    for k, error in enumerate(sph):
+        if not log_e.min() <= math.log(error) <= log_e.max():
+            ratios.append(float("nan"))
+            continue
+        cells = math.exp(float(np.interp(math.log(error), log_e[order], log_n[order])))
+        ratios.append(n[k] / cells)
+    return ratios
 
 
 def blast_section(outdir: Path, scale: float, grid_schemes: tuple[str, ...], overrides=(), levels=None) -> Section:
     from sph1d.plotting import error_figure
     from sph1d.problems import blast
 
-    section = Section("Woodward–Colella blast waves (Fig. 1, 2 and the table)", "sph1d converge blast --grid-schemes")
+    section = Section("Woodward–Colella blast waves (Fig. 1, 2 and the table of orders)", "blast")
     config = load_config("blast", overrides=list(overrides))
     n0, paper_levels = blast.CONVERGENCE
     levels = levels or paper_levels
     n0 = max(20, int(round(n0 * scale)))
+    t0 = time.perf_counter()
     study = convergence_study(config, n0=n0, levels=levels, against="reference", grid_schemes=grid_schemes)
     write_convergence_csv(outdir / "convergence.csv", study)
+    words = ["sph1d", "converge", "blast", "--n0", str(n0), "--levels", str(levels)]
+    words += ["--grid-schemes", *grid_schemes] if grid_schemes else []
+    section.commands.append(Command(_command(words, overrides), time.perf_counter() - t0))
     coarse, fine = study.runs[0], study.runs[-1]
-    profile = study.profile
-    section.figures.append(_figure(outdir, "fig1_blast.png",
-                                   [(coarse.final, f"SPH, N = {coarse.n}"), (fine.final, f"SPH, N = {fine.n}")],
-                                   [(profile, study.reference_label)], xlabel="x"))
-    fig = error_figure(study.spacing, {"SPH": study.l1, **study.grid_errors},
-                       title="Woodward–Colella: L1(ρ) against the reference")
-    fig.savefig(outdir / "fig2_error_vs_h.png")
-    section.figures.append("fig2_error_vs_h.png")
+    paper_n = [PAPER["blast_sizes"][0] * 2 ** k for k in range(len(PAPER["orders"]) + 1)]
+    t = config.time.t_end
+    section.figures.append(_figure(
+        outdir, "fig1_blast.png",
+        f"Fig. 1. Woodward–Colella blast waves at t = {t:g}: velocity, density, pressure and specific internal "
+        f"energy; SPH with N = {coarse.n} and N = {fine.n} particles against the {study.reference_label}. "
+        f"The paper: N = {PAPER['blast_sizes'][0]} and {PAPER['blast_sizes'][1]} against the Lagrangian code VOLNA.",
+        [(coarse.final, f"SPH, N = {coarse.n}"), (fine.final, f"SPH, N = {fine.n}")],
+        [(study.profile, study.reference_label)], xlabel="x"))
+    error_figure(study.spacing, {"SPH": study.l1, **study.grid_errors},
+                 title="Woodward–Colella: L1(ρ) against the reference").savefig(outdir / "fig2_error_vs_h.png")
+    section.figures.append(Figure(
+        "fig2_error_vs_h.png",
+        f"Fig. 2. L1 error of the density at t = {t:g} against the particle spacing 1/N, SPH and the grid schemes "
+        f"({', '.join(study.grid_errors) or 'none'}) at the same N, all against the {study.reference_label}. "
+        "The paper's Fig. 2 takes the Eulerian schemes' errors from a review; here each is measured."))
+
+    at_paper_sizes = study.n == paper_n[:len(study.n)]
     for k, order in enumerate(study.orders):
-        paper = f"{blast.PAPER_ORDERS[k]:.2f}" if k < len(blast.PAPER_ORDERS) and scale == 1.0 else "—"
-        section.rows.append((f"α_{k + 1} (N = {study.n[k]} → {study.n[k + 1]})", paper, f"{order:.2f}"))
+        quantity = f"α_{k + 1} (N = {study.n[k]} → {study.n[k + 1]})"
+        if k >= len(PAPER["orders"]):
+            section.rows.append(Row(quantity, "—", f"{order:.2f}"))
+            continue
+        paper = PAPER["orders"][k]
+        paper_cell = f"{paper:.2f}" + ("" if at_paper_sizes else f" (N = {paper_n[k]} → {paper_n[k + 1]})")
+        if not at_paper_sizes:
+            comment = "other resolutions than the paper's: not comparable"
+        elif abs(order - paper) > ORDER_TOLERANCE:
+            comment = f"{order - paper:+.2f} against the paper: see the note below the table"
+        else:
+            comment = ""
+        section.rows.append(Row(quantity, paper_cell, f"{order:.2f}", comment))
+    low, high = PAPER["order_range"]
+    measured = f"{min(study.orders):.2f}–{max(study.orders):.2f}"
+    inside = low - ORDER_TOLERANCE <= min(study.orders) and max(study.orders) <= high + ORDER_TOLERANCE
+    section.rows.append(Row("range of the practical orders", f"{low:.2f}–{high:.2f}", measured,
+                            "other resolutions than the paper's" if not at_paper_sizes else
+                            "" if inside else "outside the paper's range: see the note below the table"))
     for run, error in zip(study.runs, study.l1):
-        section.rows.append((f"L1(ρ), N = {run.n}", "—", f"{error:.3e} ({run.steps} steps, {run.wall_time:.1f} s, "
-                                                           f"energy {run.energy_imbalance:+.1e})"))
+        section.rows.append(Row(f"L1(ρ), SPH, N = {run.n}", "Fig. 2 (a curve, no numbers)",
+                                f"{error:.3e} ({run.steps} steps, {run.wall_time:.1f} s, energy {run.energy_imbalance:+.1e})"))
     for scheme, values in study.grid_errors.items():
-        section.rows.append((f"L1(ρ), {scheme}, {study.n[0]}…{study.n[-1]} cells", "Fig. 2",
-                             ", ".join(f"{v:.2e}" for v in values)))
-    section.notes = (f"Reference: the {study.reference_label}. The paper compares with the Lagrangian code VOLNA; "
-                     "its Fig. 2 copies the Eulerian schemes' errors from a review, here they are measured.")
+        section.rows.append(Row(f"L1(ρ), {scheme}, {study.n[0]}…{study.n[-1]} cells", "Fig. 2",
+                                ", ".join(f"{v:.2e}" for v in values)))
+    eulerian = [s for s in study.grid_errors if not s.startswith("lagrange")]
+    if eulerian:
+        beaten = [s for s in eulerian if all(e_sph < e for e_sph, e in zip(study.l1, study.grid_errors[s]))]
+        section.rows.append(Row("SPH against the Eulerian schemes", "not less accurate than most (Fig. 2)",
+                                f"below {', '.join(beaten) or 'none'} at every N, of {', '.join(eulerian)}",
+                                "" if 2 * len(beaten) > len(eulerian) else "below fewer than half of them"))
+    if "lagrange2" in study.grid_errors:
+        ratios = _particles_per_cell(study.n, study.l1, study.grid_errors["lagrange2"])
+        finite = [r for r in ratios if math.isfinite(r)]
+        low, high = PAPER["particles_per_cell"]
+        if finite:
+            cell = f"{min(finite):.1f}–{max(finite):.1f} (at {len(finite)} of {len(ratios)} N)"
+            if not at_paper_sizes:
+                comment = "other resolutions than the paper's"
+            elif max(finite) > high:
+                comment = "more than the paper's: this second-order Lagrangian grid scheme is more accurate than VOLNA was"
+            elif min(finite) < low:
+                comment = "fewer than the paper's"
+            else:
+                comment = ""
+        else:
+            cell, comment = NOT_RESOLVED, "the SPH errors lie outside the range of the grid scheme's"
+        section.rows.append(Row("particles per Lagrangian cell for the same L1(ρ) (lagrange2)", f"{low:g}–{high:g}",
+                                cell, comment))
+    section.notes.append(
+        f"Reference: the {study.reference_label}; the paper measures against VOLNA, a Lagrangian code of high order "
+        "that sph1d does not have, and does not print its errors, so its absolute level cannot be compared. Where the "
+        "orders differ: sph1d's errors fall at nearly one rate from the coarsest to the finest N, an order just below "
+        "one, which is what a method of first order at discontinuities gives (the second-order Lagrangian grid scheme "
+        "measures about one against the same reference); a stronger viscosity brings the orders nearer the paper's at "
+        "larger errors (docs/reproduction.md, \"What still differs in the figures\").")
+    if scale < 1.0:
+        section.notes.append(_scale_note(scale))
     return section
 
 
-def profile_section(title, problem, outdir, scale, *, nu=None, sizes=None, times=None, fields=None,
-                    statements=(), figure="", floor=20, overrides=()) -> Section:
-    """Runs of one problem at several sizes (or snapshots at several times) against its solution."""
+def profile_section(title, anchor, problem, outdir, scale, *, nu=None, sizes=None, fields=None, statements=(),
+                    figure="", caption="", floor=20, overrides=(), paper_figure="") -> Section:
+    """Runs of one problem at several sizes, with every snapshot of its output times, against its solution.
+
+    ``caption(sizes, times)`` gives the figure's caption from the numbers of particles run and the times shown;
+    each of ``statements(results)`` gives rows from the runs, (config, simulation, result) each.
+    """
     base = load_config(problem, nu=nu, overrides=list(overrides))
-    command = f"sph1d run {problem}" + (f" --nu {nu}" if nu is not None else "")
-    section = Section(title, command)
-    states, references = [], []
-    results = []
-    for n in sizes or [base.particles.n]:
+    section = Section(title, anchor)
+    states, references, results = [], [], []
+    sizes = sizes or [base.particles.n]
+    for n in sizes:
         config = _scaled(base, scale, n, floor)
+        t0 = time.perf_counter()
         simulation, result = _run(config)
         results.append((config, simulation, result))
-        wanted = times or [config.time.t_end]
-        for t in wanted:
-            state = result.at(t)
-            label = f"SPH, N = {config.particles.n}" + (f", t = {t:g}" if len(wanted) > 1 else "")
+        shown = result.snapshots[1:]
+        for state in shown:
+            label = f"SPH, N = {config.particles.n}" + (f", t = {state.t:g}" if len(shown) > 1 else "")
             states.append((state, label))
             compared = simulation.compare(state)
-            if compared is not None and (n == (sizes or [base.particles.n])[-1]):
+            if compared is not None and n == sizes[-1]:
                 comparison, profile, error = compared
                 references.append((profile, comparison.label))
-                section.rows.append((f"L1(ρ), N = {config.particles.n}, t = {t:g}", "—", f"{error:.3e}"))
+                section.rows.append(Row(f"L1(ρ), N = {config.particles.n}, t = {state.t:g}",
+                                        paper_figure + " (a figure, no numbers)" if paper_figure else "—", f"{error:.3e}"))
+        words = ["sph1d", "run", problem] + (["--nu", str(nu)] if nu is not None else []) + ["-n", str(config.particles.n)]
+        section.commands.append(Command(_command(words, overrides), time.perf_counter() - t0))
         energy = f", energy {result.balance.energy_imbalance:+.2e}" if result.energy_uses else ""
-        section.rows.append((f"run, N = {config.particles.n}", "—", f"{result.steps} steps, {result.wall_time:.1f} s{energy}"))
+        section.rows.append(Row(f"run, N = {config.particles.n}", "—", f"{result.steps} steps, {result.wall_time:.1f} s{energy}"))
     for statement in statements:
-        section.rows.append(statement(results))
-    section.figures.append(_figure(outdir, figure, states, references, fields=fields))
+        section.rows += statement(results)
+    times = [state.t for state in results[-1][2].snapshots[1:]]
+    section.figures.append(_figure(outdir, figure, caption([c.particles.n for c, _, _ in results], _times(times)),
+                                   states, references, fields=fields))
+    if scale < 1.0:
+        section.notes.append(_scale_note(scale))
     return section
 
 
-def _shock_position(state, threshold):
-    """Outermost position where the density exceeds ``threshold`` (a shock's foot)."""
+def _times(times: list[float]) -> str:
+    """'0.5', '0.5 and 0.7', '-0.1, -0.02 and -0.0008' (minus signs as such)."""
+    text = [f"{t:g}".replace("-", "−") for t in times]
+    return text[0] if len(text) == 1 else ", ".join(text[:-1]) + " and " + text[-1]
+
+
+def _outermost_above(state, threshold: float) -> float:
+    """Outermost position where the density exceeds ``threshold`` (the foot of an outgoing shock); NaN if none."""
     above = np.flatnonzero(state.rho > threshold)
     return float(state.r[above[-1]]) if above.size else float("nan")
 
 
-def build_report(outdir: str | Path, *, scale: float = 1.0, grid_schemes=("godunov", "muscl", "ppm", "lagrange2"),
+def _innermost_above(state, threshold: float) -> float:
+    """Innermost position where the density exceeds ``threshold`` (the foot of a converging shock); NaN if none."""
+    above = np.flatnonzero(state.rho > threshold)
+    return float(state.r[above[0]]) if above.size else float("nan")
+
+
+def _exact(simulation, state):
+    compared = simulation.compare(state)
+    return compared[1] if compared is not None else None
+
+
+def _unresolved(value: float, threshold: float) -> str:
+    return f"{NOT_RESOLVED} (ρ ≤ {threshold:g} everywhere)" if not math.isfinite(value) else ""
+
+
+def _shock_comment(measured: float, exact: float, threshold: float, spacing: float) -> str:
+    """Why a measured shock position is not the exact one: not resolved, or how many particle spacings off."""
+    if not math.isfinite(measured):
+        return _unresolved(measured, threshold)
+    if math.isfinite(exact) and abs(measured - exact) > 2.0 * spacing:
+        return f"{abs(measured - exact) / spacing:.1f} initial particle spacings from the exact position"
+    return ""
+
+
+def _spacing(config: Config) -> float:
+    return (config.geometry.r_max - config.geometry.r_min) / config.particles.n
+
+
+def sedov_rows(results) -> list[Row]:
+    """The point explosion: particles in the hot ball, energy balance, shock radius and peak density."""
+    config, simulation, result = results[-1]
+    hot = int(np.count_nonzero(simulation.initial.e > 0.0))
+    rows = [Row("particles in the hot ball r < 0.1", str(PAPER["sedov_hot_particles"]), str(hot),
+                "" if hot == PAPER["sedov_hot_particles"] else "scaled down with N")]
+    imbalance = 100.0 * result.balance.energy_imbalance
+    paper = PAPER["sedov_energy_percent"]
+    if abs(imbalance) < 0.5 * paper:
+        comment = (f"{paper / max(abs(imbalance), 1e-12):.0f} times smaller: the averaged kernels everywhere conserve "
+                   "energy (sph.formulation = omang; the paper's formulation: docs/reproduction.md)")
+    else:
+        comment = "larger than the paper's" if abs(imbalance) > 2.0 * paper else ""
+    rows.append(Row("total-energy imbalance", f"{paper:g} %", f"{imbalance:+.2g} %", comment))
+    profile = _exact(simulation, result.final)
+    exact_shock = profile.jumps.get("shock", float("nan")) if profile is not None else float("nan")
+    shock = _outermost_above(result.final, SEDOV_SHOCK_FOOT)
+    rows.append(Row(f"shock radius at t = {result.final.t:g}", "“with sufficient accuracy” (Fig. 4)",
+                    f"{number(shock, '.3f')} (exact {number(exact_shock, '.3f', '—')})",
+                    _shock_comment(shock, exact_shock, SEDOV_SHOCK_FOOT, _spacing(config))))
+    if profile is not None:
+        peak = float(np.max(result.final.rho))
+        rows.append(Row("peak density behind the shock", "“with sufficient accuracy” (Fig. 4)",
+                        f"{peak:.2f} (exact {float(np.max(profile.density)):.2f})",
+                        "a particle method smooths the peak over a few h" if peak < 0.8 * np.max(profile.density) else ""))
+    return rows
+
+
+def noh_rows(results) -> list[Row]:
+    """Noh's problem: the shock position and the density behind it at each N."""
+    rows = []
+    for config, simulation, result in results:
+        final = result.final
+        profile = _exact(simulation, final)
+        shock = _outermost_above(final, NOH_SHOCK_FOOT)
+        window = final.rho[(final.r > 0.05) & (final.r < 0.15)]
+        behind = float(np.median(window)) if window.size else float("nan")
+        exact = (f" (exact {number(profile.jumps.get('shock', float('nan')), '.3f', '—')}, {float(np.max(profile.density)):.0f})"
+                 if profile is not None else "")
+        exact_shock = profile.jumps.get("shock", float("nan")) if profile is not None else float("nan")
+        comment = (_shock_comment(shock, exact_shock, NOH_SHOCK_FOOT, _spacing(config))
+                   or ("" if window.size else "no particle in 0.05 < r < 0.15"))
+        rows.append(Row(f"N = {config.particles.n}: shock position; median ρ in 0.05 < r < 0.15", "converges with N (Fig. 5)",
+                        f"{number(shock, '.3f')}; {number(behind, '.1f', 'none')}{exact}", comment))
+    return rows
+
+
+def guderley_rows(results) -> list[Row]:
+    """Guderley: the focusing and arrival times of the exact solution, the converging shock's position."""
+    from sph1d.problems import guderley
+
+    config, simulation, result = results[-1]
+    solver = guderley.exact_solution(config, simulation.initial)
+    focus, arrival = solver.info(0.0)["t_focus"], solver.reflected_shock_arrival(config.geometry.r_max)
+    paper_focus, paper_arrival = PAPER["guderley_times"]
+    rows = [Row("focusing; reflected shock at the piston", f"{paper_focus}; {paper_arrival}", f"{focus:.4f}; {arrival:.4f}",
+                "the exact solution's: no time scale gives both printed values (their ratio is not the self-similar one, "
+                "docs/exact_guderley.md, section 8)")]
+    before = [s for s in result.snapshots[1:] if s.t < focus]
+    if before:
+        state = before[0]
+        profile = _exact(simulation, state)
+        exact = profile.jumps.get("shock", float("nan")) if profile is not None else float("nan")
+        shock = _innermost_above(state, GUDERLEY_SHOCK_FOOT)
+        rows.append(Row(f"converging shock at t = {state.t:g}", "agrees with the exact solution (Fig. 6)",
+                        f"{number(shock, '.4f')} (exact {number(exact, '.4f', '—')})",
+                        _shock_comment(shock, exact, GUDERLEY_SHOCK_FOOT, _spacing(config))))
+    return rows
+
+
+def homothermal_rows(results) -> list[Row]:
+    """The homothermal shock: its start and focusing times."""
+    config, simulation, result = results[-1]
+    start, focus = PAPER["homothermal_times"]
+    return [Row("start; focusing", f"{start:g}; {focus:g}", f"{config.time.t_start:g}; {focus:g} (exact solution)")]
+
+
+def _command_line(outdir, scale, grid_schemes, overrides, levels, sedov_floor) -> str:
+    """The command that makes this report: ``sph1d paper`` where the arguments are its own, else the Python call."""
+    if tuple(grid_schemes) == GRID_SCHEMES and not overrides and levels is None and sedov_floor == 2000:
+        return shlex.join(["sph1d", "paper", "-o", str(outdir)] + (["--scale", f"{scale:g}"] if scale != 1.0 else []))
+    arguments = [repr(str(outdir)), f"scale={scale!r}", f"grid_schemes={tuple(grid_schemes)!r}", f"overrides={overrides!r}",
+                 f"levels={levels!r}", f"sedov_floor={sedov_floor!r}"]
+    return f"python: sph1d.verify.paper.build_report({', '.join(arguments)})"
+
+
+def build_report(outdir: str | Path, *, scale: float = 1.0, grid_schemes=GRID_SCHEMES,
                  overrides: dict[str, list[str]] | None = None, levels: int | None = None, sedov_floor: int = 2000):
     """Run everything and write the report; returns (sections, seconds).
 
@@ -134,6 +363,7 @@ def build_report(outdir: str | Path, *, scale: float = 1.0, grid_schemes=("godun
     overrides = overrides or {}
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
+    provenance = Provenance.here(_command_line(outdir, scale, grid_schemes, overrides, levels, sedov_floor))
     started = time.perf_counter()
     sections = []
 
@@ -144,83 +374,42 @@ def build_report(outdir: str | Path, *, scale: float = 1.0, grid_schemes=("godun
         sections.append(section)
 
     timed(lambda: blast_section(outdir, scale, tuple(grid_schemes), overrides.get("blast", ()), levels))
-    timed(lambda: profile_section("Spherical Riemann problem (Fig. 3)", "sod", outdir, scale, nu=2,
-                                  figure="fig3_sod_spherical.png", overrides=overrides.get("sod", ())))
-
-    def sedov_energy(results):
-        result = results[-1][2]
-        return ("total-energy imbalance", "1.6 %", f"{100 * result.balance.energy_imbalance:+.2g} %")
-
-    def sedov_shock(results):
-        config, simulation, result = results[-1]
-        exact = simulation.compare(result.final)[1].jumps.get("shock", float("nan"))
-        return ("shock radius at t = 0.5", "“with sufficient accuracy”",
-                f"{_shock_position(result.final, 1.5):.3f} (exact {exact:.3f})")
-
-    timed(lambda: profile_section("Point explosion (Fig. 4)", "sedov", outdir, scale, statements=(sedov_energy, sedov_shock),
-                                  figure="fig4_sedov.png", floor=sedov_floor, overrides=overrides.get("sedov", ())))
-
-    def noh_shock(results):
-        cells = []
-        for config, simulation, result in results:
-            cells.append(f"N = {config.particles.n}: shock {_shock_position(result.final, 32.0):.3f}, "
-                         f"ρ behind {np.median(result.final.rho[(result.final.r > 0.05) & (result.final.r < 0.15)]):.1f}")
-        return ("shock at r = 0.2, ρ = 64 behind it", "converges with N", "; ".join(cells))
-
-    timed(lambda: profile_section("Noh's problem (Fig. 5)", "noh", outdir, scale, sizes=[500, 2500],
-                                  fields=("velocity", "density"), statements=(noh_shock,), figure="fig5_noh.png",
-                                  overrides=overrides.get("noh", ())))
-
-    def guderley_times(results):
-        config, simulation, result = results[-1]
-        from sph1d.problems import guderley
-
-        solver = guderley.exact_solution(config, simulation.initial)
-        return ("focusing; reflected shock at the piston", "0.5958; 0.7895",
-                f"{solver.info(0.0)['t_focus']:.4f}; {solver.reflected_shock_arrival(config.geometry.r_max):.4f} "
-                "(exact solution; no time scale gives both printed values, see docs/exact_guderley.md)")
-
-    timed(lambda: profile_section("Adiabatic converging shock (Fig. 6, 7)", "guderley", outdir, scale,
-                                  times=[0.5, 0.7], fields=("velocity", "density"), statements=(guderley_times,),
-                                  figure="fig6_7_guderley.png", overrides=overrides.get("guderley", ())))
-    timed(lambda: profile_section("Homothermal converging shock (Fig. 8)", "homothermal", outdir, scale,
-                                  times=[-0.1, -0.02, -0.0008], fields=("velocity", "density"),
-                                  figure="fig8_homothermal.png", overrides=overrides.get("homothermal", ())))
+    timed(lambda: profile_section(
+        "Spherical Riemann problem (Fig. 3)", "sod", "sod", outdir, scale, nu=2, figure="fig3_sod_spherical.png",
+        caption=lambda ns, t: (f"Fig. 3. The spherical Riemann problem at t = {t}: velocity, density, pressure and specific "
+                            f"internal energy; SPH with N = {ns[0]} against the grid reference solution. The paper: "
+                            f"N = {PAPER['sod_n']} against VOLNA."),
+        paper_figure="Fig. 3", overrides=overrides.get("sod", ())))
+    timed(lambda: profile_section(
+        "Point explosion (Fig. 4)", "sedov", "sedov", outdir, scale, statements=(sedov_rows,), figure="fig4_sedov.png",
+        caption=lambda ns, t: (f"Fig. 4. The point explosion at t = {t}: velocity, density, pressure and specific internal "
+                            f"energy; SPH with N = {ns[0]} against the exact Sedov solution for the energy deposited. "
+                            "The paper: N = 20 000, 100 particles in the hot ball."),
+        paper_figure="Fig. 4", floor=sedov_floor, overrides=overrides.get("sedov", ())))
+    timed(lambda: profile_section(
+        "Noh's problem (Fig. 5)", "noh", "noh", outdir, scale, sizes=list(PAPER["noh_sizes"]), fields=("velocity", "density"),
+        statements=(noh_rows,), figure="fig5_noh.png",
+        caption=lambda ns, t: (f"Fig. 5. Noh's problem in a sphere at t = {t}: velocity and density; SPH with N = "
+                            f"{' and '.join(map(str, ns))} against the exact solution (at t = 0.6: the shock at r = 0.2, ρ = 64 behind it). "
+                            f"The paper: N = {PAPER['noh_sizes'][0]} and {PAPER['noh_sizes'][1]}."),
+        paper_figure="Fig. 5", overrides=overrides.get("noh", ())))
+    timed(lambda: profile_section(
+        "Adiabatic converging shock (Fig. 6, 7)", "guderley", "guderley", outdir, scale, fields=("velocity", "density"),
+        statements=(guderley_rows,), figure="fig6_7_guderley.png",
+        caption=lambda ns, t: (f"Fig. 6 and 7. Guderley's converging shock, driven by the exact piston: velocity and "
+                               f"density at t = {t} (before and after focusing); SPH with N = {ns[0]} against the exact "
+                            "self-similar solution."),
+        paper_figure="Fig. 6, 7", overrides=overrides.get("guderley", ())))
+    timed(lambda: profile_section(
+        "Homothermal converging shock (Fig. 8)", "homothermal", "homothermal", outdir, scale, fields=("velocity", "density"),
+        statements=(homothermal_rows,), figure="fig8_homothermal.png",
+        caption=lambda ns, t: (f"Fig. 8. The homothermal converging shock (P = c(t)² ρ), driven by the exact piston: "
+                               f"velocity and density at t = {t}, before focusing at t = 0; SPH with N = {ns[0]} "
+                            "against the exact self-similar solution."),
+        paper_figure="Fig. 8", overrides=overrides.get("homothermal", ())))
     total = time.perf_counter() - started
-    write_markdown(outdir / "report.md", sections, total, scale)
-    write_html(outdir / "report.html", sections, total, scale)
+    intro = ("Every number below was measured by this run. The paper's column holds what Zubov & Lebedev print: a number, "
+             "or the figure in which they show the quantity; the comment says why sph1d's value differs where it does.")
+    write_markdown(outdir / "report.md", TITLE, intro, sections, provenance, total)
+    write_html(outdir / "report.html", TITLE, intro, sections, provenance, total)
     return sections, total
-
-
-def write_markdown(path: Path, sections, total: float, scale: float) -> None:
-    lines = ["# Zubov & Lebedev, reproduced by sph1d", "",
-             f"Every number below was measured by `sph1d paper` (scale {scale:g}) in {total:.0f} s.", ""]
-    for s in sections:
-        lines += [f"## {s.title}", "", f"Reproduce: `{s.command}` ({s.seconds:.0f} s here)", "",
-                  "| quantity | paper | sph1d |", "|---|---|---|"]
-        lines += [f"| {a} | {b} | {c} |" for a, b, c in s.rows]
-        lines.append("")
-        if s.notes:
-            lines += [s.notes, ""]
-        lines += [f"![{name}]({name})" for name in s.figures]
-        lines.append("")
-    path.write_text("\n".join(lines))
-
-
-def write_html(path: Path, sections, total: float, scale: float) -> None:
-    e = html.escape
-    parts = ["<!doctype html><html><head><meta charset='utf-8'><title>sph1d: Zubov & Lebedev reproduced</title>",
-             "<style>body{font-family:serif;max-width:60em;margin:auto}table{border-collapse:collapse}"
-             "td,th{border:1px solid #999;padding:2px 8px}img{max-width:100%}</style></head><body>",
-             "<h1>Zubov &amp; Lebedev, reproduced by sph1d</h1>",
-             f"<p>Every number below was measured by <code>sph1d paper</code> (scale {scale:g}) in {total:.0f} s.</p>"]
-    for s in sections:
-        parts.append(f"<h2>{e(s.title)}</h2><p>Reproduce: <code>{e(s.command)}</code> ({s.seconds:.0f} s here)</p>")
-        parts.append("<table><tr><th>quantity</th><th>paper</th><th>sph1d</th></tr>")
-        parts += [f"<tr><td>{e(a)}</td><td>{e(b)}</td><td>{e(c)}</td></tr>" for a, b, c in s.rows]
-        parts.append("</table>")
-        if s.notes:
-            parts.append(f"<p>{e(s.notes)}</p>")
-        parts += [f"<p><img src='{e(name)}' alt='{e(name)}'></p>" for name in s.figures]
-    parts.append("</body></html>")
-    path.write_text("\n".join(parts))
