@@ -167,3 +167,6 @@ def test_site_holds_the_generated_and_the_physics_pages(site):
         assert (site / page / "index.html").is_file(), page
     api = (site / "api" / "simulation" / "index.html").read_text(encoding="utf-8")
     assert "Simulation" in api and "compare" in api  # rendered from the docstrings
+    gallery = _parse(site / "gallery" / "index.html")
+    images = [url for tag, url in gallery.urls if tag == "img" and url.endswith(".png")]
+    assert len(images) >= 7
