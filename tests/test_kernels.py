@@ -57,7 +57,7 @@ def test_kernel_vanishes_beyond_support():
 
 
 def test_unknown_kernel_lists_the_known_ones():
-    with pytest.raises(ValueError, match="sph.kernel = 'gauss' is not one of cubic, quintic or wendland_c2"):
+    with pytest.raises(ValueError, match="sph.kernel = 'gauss' is not one of cubic, quintic, wendland_c2 or wendland_c4"):
         KERNELS.code("gauss")
 
 

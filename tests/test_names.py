@@ -81,9 +81,9 @@ def test_the_configuration_offers_the_names_of_the_registry(section, key):
 
 
 def test_a_code_names_the_key_and_the_known_names():
-    with pytest.raises(ValueError, match=r"sph.kernel = 'gauss' is not one of cubic, quintic or wendland_c2"):
+    with pytest.raises(ValueError, match=r"sph.kernel = 'gauss' is not one of cubic, quintic, wendland_c2 or wendland_c4"):
         names.KERNELS.code("gauss")
     with pytest.raises(ValueError, match="not the code of any"):
         names.KERNELS.name(7)
-    with pytest.raises(RuntimeError, match=r"not implemented \['wendland_c2'\]"):
+    with pytest.raises(RuntimeError, match=r"not implemented \['wendland_c2', 'wendland_c4'\]"):
         names.KERNELS.require(["cubic", "quintic"], "three kernels")

@@ -121,6 +121,7 @@ KERNELS = Names("sph.kernel", {
     "cubic": "M4 B-spline",
     "quintic": "M6 B-spline",
     "wendland_c2": "Wendland C2",
+    "wendland_c4": "Wendland C4",
 })
 
 DENSITIES = Names("sph.density", {

@@ -15,7 +15,8 @@ far from the axis, tends to W_1D'(r - r') / r^nu with W_1D' the projection of
 the Cartesian kernel onto a line.
 
 The sphere's integrand s W_3D(s) is a polynomial on each piece of the kernel,
-so a 4-point Gauss–Legendre rule per piece integrates it exactly.  The ring
+so a 4-point Gauss–Legendre rule per piece integrates it exactly (5 points
+for Wendland C4, whose integrand has degree 9).  The ring
 integrand is smooth on each piece, in phi near the axis (12 points per piece)
 and in y = s sin(angle) elsewhere (8 points per piece, see
 :func:`ring_kernel`), to about 1e-8 of the kernel.  Derivatives come from
@@ -34,9 +35,10 @@ import math
 import numpy as np
 from numba import njit
 
-from sph1d.sph.kernels import BREAKPOINTS, SIGMA, dwd, power, shape, wd
+from sph1d.sph.kernels import BREAKPOINTS, SIGMA, WENDLAND_C4, dwd, power, shape, wd
 
 _GL4_X, _GL4_W = np.polynomial.legendre.leggauss(4)
+_GL5_X, _GL5_W = np.polynomial.legendre.leggauss(5)
 _GL12_X, _GL12_W = np.polynomial.legendre.leggauss(12)
 _GL8_X, _GL8_W = np.polynomial.legendre.leggauss(8)
 _WIDEST = max(max(len(b) for b in BREAKPOINTS.values()), 1)  # a row of breakpoints per kernel, padded with 2
@@ -67,6 +69,14 @@ def _piece(kind, k):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _shell_rule(kind):
+    """The Gauss–Legendre rule exact for s W_3D(s) on a piece: 4 points (degree 7), 5 for Wendland C4."""
+    if kind == WENDLAND_C4:
+        return _GL5_X, _GL5_W
+    return _GL4_X, _GL4_W
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def shell_kernel(kind, r, rp, h):
     """K = 4 pi W_S(r, r'; h) and its derivatives (dK/dr, dK/dr') for the sphere.
 
@@ -91,15 +101,16 @@ def shell_kernel(kind, r, rp, h):
     a = d / h
     b = min((r + rp) / h, 2.0)
     total = 0.0
+    nodes, weights = _shell_rule(kind)
     for piece in range(_NBREAKS[kind] + 1):
         q0, q1 = _piece(kind, piece)
         lo = max(a, q0)
         hi = min(b, q1)
         half = 0.5 * (hi - lo)
         mid = 0.5 * (hi + lo)
-        for k in range(4):
-            q = mid + half * _GL4_X[k]
-            term = half * _GL4_W[k] * q * shape(kind, 3, q)[0]
+        for k in range(len(nodes)):
+            q = mid + half * nodes[k]
+            term = half * weights[k] * q * shape(kind, 3, q)[0]
             total += term if hi > lo else 0.0
     integral = sigma3 * total / h
     rr2 = 2.0 * r * rp

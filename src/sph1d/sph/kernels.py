@@ -18,6 +18,10 @@ Trulsen 2006).  Kernels are chosen by the integer code of their name in
 - ``wendland_c2``: Wendland's C2 function (Dehnen & Aly 2012) of support 2h,
   1D: (1-q/2)^3 (3q/2 + 1), sigma = 5/8;
   2D/3D: (1-q/2)^4 (2q + 1), sigma = 7/(4 pi), 21/(16 pi).
+- ``wendland_c4``: Wendland's C4 function (Dehnen & Aly 2012) of support 2h,
+  with x = q/2: 1D (1-x)^5 (8x^2 + 5x + 1), sigma = 3/4;
+  2D/3D (1-x)^6 (35x^2/3 + 6x + 1), sigma = 9/(4 pi), 495/(256 pi).
+  LLNL Spheral's spherical SPH uses it with about four particles per h.
 
 A shape is written without a branch on q: each polynomial piece is clamped
 with ``max(.., 0)``, so that the pieces that vanish add exact zeros, and the
@@ -38,6 +42,7 @@ from sph1d.names import KERNELS
 CUBIC = KERNELS.code("cubic")
 QUINTIC = KERNELS.code("quintic")
 WENDLAND_C2 = KERNELS.code("wendland_c2")
+WENDLAND_C4 = KERNELS.code("wendland_c4")
 
 SUPPORT = 2.0  # every kernel vanishes for q >= 2
 
@@ -47,12 +52,13 @@ SIGMA = np.array(
         [2.0 / 3.0, 10.0 / (7.0 * math.pi), 1.0 / math.pi],
         [1.5 / 120.0, 1.5**2 * 7.0 / (478.0 * math.pi), 1.5**3 / (120.0 * math.pi)],
         [5.0 / 8.0, 7.0 / (4.0 * math.pi), 21.0 / (16.0 * math.pi)],
+        [3.0 / 4.0, 9.0 / (4.0 * math.pi), 495.0 / (256.0 * math.pi)],
     ]
 )
 
 # Points where a kernel's shape changes polynomial piece (q in (0, 2)); quadratures are split
 # there so that each piece is integrated exactly.
-BREAKPOINTS = {CUBIC: (1.0,), QUINTIC: (2.0 / 3.0, 4.0 / 3.0), WENDLAND_C2: ()}
+BREAKPOINTS = {CUBIC: (1.0,), QUINTIC: (2.0 / 3.0, 4.0 / 3.0), WENDLAND_C2: (), WENDLAND_C4: ()}
 
 KERNELS.require((KERNELS.name(code) for code in BREAKPOINTS), "the kernels of sph.kernels")
 assert SIGMA.shape[0] == len(KERNELS)
@@ -98,6 +104,15 @@ def shape(kind, dim, q):
             return a * a * a * (1.5 * q + 1.0), -3.0 * q * a * a
         # d/dq [a^4 (2 q + 1)] = -2 a^3 (2 q + 1) + 2 a^4 = -5 q a^3
         return a * a * a * a * (2.0 * q + 1.0), -5.0 * q * a * a * a
+    if kind == WENDLAND_C4:
+        x = 0.5 * q
+        a = max(1.0 - x, 0.0)
+        a4 = (a * a) * (a * a)
+        if dim == 1:
+            # d/dx [a^5 (8x^2 + 5x + 1)] = -14 x (4x + 1) a^4; d/dq = d/dx / 2
+            return a4 * a * (8.0 * x * x + 5.0 * x + 1.0), -7.0 * x * (4.0 * x + 1.0) * a4
+        # d/dx [a^6 (35x^2/3 + 6x + 1)] = -(56/3) x (5x + 1) a^5
+        return a4 * a * a * ((35.0 / 3.0) * x * x + 6.0 * x + 1.0), -(28.0 / 3.0) * x * (5.0 * x + 1.0) * a4 * a
     return np.nan, np.nan
 
 
