@@ -192,3 +192,18 @@ def test_auto_energy_update_is_compatible_where_the_fused_global_steps_run(probl
     simulation = sph1d.Simulation(config)
     assert simulation.energy_update == update
     assert sph1d.names.ENERGIES.name(simulation.scheme.record.energy) == update
+
+
+def _spheral_noh_measure(scheme, n=100):
+    """Noh's sphere at t = 0.6: the mean of |rho - rho_exact| over 0.05 <= r <= 0.35, weighted by the
+    particle spacing (the measure of LLNL Spheral's regression test, 2.69 there at N = 100)."""
+    final = sph1d.Simulation(sph1d.load_config("noh", nu=2, n=n, overrides=[f"sph.scheme={scheme}"])).run().final
+    exact = np.where(final.r < 0.2, 64.0, (1.0 + 0.6 / final.r) ** 2)
+    width = np.gradient(final.r)
+    inside = (final.r >= 0.05) & (final.r <= 0.35)
+    return np.sum(np.abs(final.rho - exact)[inside] * width[inside]) / np.sum(width[inside])
+
+
+def test_the_sharp_scheme_beats_best_and_spherals_number_on_noh():
+    sharp, best = _spheral_noh_measure("sharp"), _spheral_noh_measure("best")
+    assert sharp < 2.69 < best
