@@ -197,7 +197,7 @@ def test_a_failing_reference_solution_still_gives_the_summary(capsys, tmp_path, 
     from sph1d.reference.errors import ReferenceSolverError
     from sph1d.verify.comparison import ReferenceComparison
 
-    def fail(self, times):
+    def fail(self, times, on_step=None):
         raise ReferenceSolverError("density of cell 3 became -1 at t = 0.01")
 
     monkeypatch.setattr(ReferenceComparison, "profiles", fail)

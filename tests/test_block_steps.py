@@ -120,7 +120,12 @@ def test_threaded_block_steps_give_the_serial_numbers_bit_for_bit(problem, nu, n
     assert one.balance.energy_imbalance == two.balance.energy_imbalance
 
 
-def test_block_steps_use_all_cores_from_parallel_from_particles():
+def test_block_steps_use_all_cores_from_parallel_from_particles(monkeypatch):
+    from sph1d.engine import threads as choice
+
+    monkeypatch.setattr(choice, "busy_cores", lambda sample=0.0: 0.0)  # an idle machine: the choice by size alone
+    monkeypatch.setattr(choice, "usable_cores", lambda: numba.config.NUMBA_NUM_THREADS)
+
     def threads(*overrides):
         config = sph1d.load_config("sedov", n=400, overrides=["problem.compare=none", *overrides])
         return sph1d.Simulation(config).stepper.threads

@@ -5,6 +5,7 @@ import datetime
 import hashlib
 import logging
 import platform
+import sys
 
 import h5py
 import numpy as np
@@ -34,7 +35,7 @@ def test_every_run_file_holds_the_provenance_of_its_run(tmp_path):
     assert p["python"] == platform.python_version()
     assert p["numpy"] == np.__version__ and p["numba"] == numba.__version__ and p["h5py"] == h5py.__version__
     assert p["host"] and p["cpu"] and p["threads"] == 1
-    assert "sph1d" in p["command"] or "pytest" in p["command"]
+    assert p["command"] == " ".join(sys.argv)  # this process's command line (pytest, or an xdist worker's)
     start = datetime.datetime.fromisoformat(p["start_time"])
     end = datetime.datetime.fromisoformat(p["end_time"])
     assert start <= end and 0.0 < p["wall_time"] < 600.0

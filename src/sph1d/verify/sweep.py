@@ -350,9 +350,8 @@ def _short(key: str) -> str:
 
 def sweep_figure(records: list[dict], keys: list[str], *, title: str = ""):
     """L1(rho) against each varied key: a panel a key, a line per combination of the other keys' values."""
-    from sph1d.plotting import LINE_STYLES, style
+    from sph1d.plotting import COLOURS, MARKERS, REFERENCE_DASHES, style
 
-    markers = ("o", "s", "^", "v", "D", "x", "+", "*")
     with style() as Figure:
         fig = Figure(figsize=(4.2 * len(keys), 3.8))
         axes = fig.subplots(1, len(keys), squeeze=False)[0]
@@ -370,8 +369,8 @@ def sweep_figure(records: list[dict], keys: list[str], *, title: str = ""):
                 if not points:
                     continue
                 label = ", ".join(f"{_short(k)} = {v}" for k, v in zip(others, group)) or "L1(ρ)"
-                ax.plot(*zip(*points), marker=markers[g % len(markers)], linestyle=LINE_STYLES[g % len(LINE_STYLES)],
-                        color=str(0.55 * g / max(1, len(groups) - 1)), label=label)
+                ax.plot(*zip(*points), marker=MARKERS[g % len(MARKERS)], linestyle=REFERENCE_DASHES[g % len(REFERENCE_DASHES)],
+                        color=COLOURS[g % len(COLOURS)], label=label)
             if numeric and len(values) > 1 and min(values) > 0 and max(values) / min(values) >= 8:
                 ax.set_xscale("log")
             if not numeric:
