@@ -42,9 +42,21 @@ def preflight(config: Config, left, right) -> None:
 
 
 def check_ends_apart(config: Config, left, right) -> None:
-    """Raise ConfigError if the ends meet (a piston reaching the other end or the centre) before t_end."""
+    """Raise ConfigError if the ends meet (a piston reaching the other end or the centre) before t_end.
+
+    The ends' paths are left as they were (a callable piston's quadrature continues from its last point,
+    and the run, or its restart, must find it where it left it)."""
     if not (left.moving or right.moving) or "free" in (left.name, right.name) or left.name == "periodic":
         return
+    paths = left.path_state(), right.path_state()
+    try:
+        _check_ends_apart(config, left, right)
+    finally:
+        left.restore_path(paths[0])
+        right.restore_path(paths[1])
+
+
+def _check_ends_apart(config: Config, left, right) -> None:
     t = config.time
     times = np.unique(np.concatenate([np.linspace(t.t_start, t.t_end, PATH_SAMPLES), _knots(left, t), _knots(right, t)]))
     gap = np.array([right.position(s) - left.position(s) for s in times])
