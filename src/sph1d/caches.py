@@ -6,7 +6,7 @@
 
 Both repair themselves: an entry that cannot be read is discarded with a
 warning and computed again.  Emptying them only costs the time to compute
-them again (the loops compile for about a minute on the next run).
+them again (the loops compile again on the next run, a few minutes).
 """
 
 from __future__ import annotations

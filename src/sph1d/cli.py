@@ -212,7 +212,7 @@ def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s: %(message)s")
     args.cold = args.command in COMPILING and nothing_compiled()
     if args.cold:
-        print("sph1d: first run of this version: compiling the SPH loops (once, about a minute) ...",
+        print("sph1d: first run of this version: compiling the SPH loops (once; a few minutes, cached afterwards) ...",
               file=sys.stderr, flush=True)
     previous = signal.signal(signal.SIGTERM, _terminate) if _main_thread() else None
     try:
