@@ -364,9 +364,6 @@ def _command_line(outdir, scale, grid_schemes, overrides, levels, sedov_floor) -
     return f"python: sph1d.verify.paper.build_report({', '.join(arguments)})"
 
 
-SECTIONS = 6  # the sections of the report, as build_report makes them
-
-
 def build_report(outdir: str | Path, *, scale: float = 1.0, grid_schemes=GRID_SCHEMES,
                  overrides: dict[str, list[str]] | None = None, levels: int | None = None, sedov_floor: int = 2000,
                  scheduler: str | None = None, workers: int | None = None, progress: bool = True, stages=None):
@@ -392,57 +389,59 @@ def build_report(outdir: str | Path, *, scale: float = 1.0, grid_schemes=GRID_SC
 
 def _build_report(outdir, scale, grid_schemes, overrides, levels, sedov_floor, provenance, executor, stages):
     started = time.perf_counter()
-    sections = []
+    sections, makers = [], []  # the sections made, and what makes each (filled below, then run in order)
 
     def timed(make):
         if stages is not None:
-            stages(f"section {len(sections) + 1} of {SECTIONS}, under way", len(sections), SECTIONS)
+            stages(f"section {len(sections) + 1} of {len(makers)}, under way", len(sections), len(makers))
         t0 = time.perf_counter()
         section = make()
         section.seconds = time.perf_counter() - t0
         sections.append(section)
         if stages is not None:
-            stages(section.title, len(sections), SECTIONS)
+            stages(section.title, len(sections), len(makers))
 
     def study_part(stage, done, total):
         if stages is not None:
-            stages(f"{stage} (convergence study, {done} of {total} parts)", len(sections), SECTIONS)
+            stages(f"{stage} (convergence study, {done} of {total} parts)", len(sections), len(makers))
 
-    timed(lambda: blast_section(outdir, scale, tuple(grid_schemes), overrides.get("blast", ()), levels, executor,
-                                study_part))
-    timed(lambda: profile_section(
+    makers.append(lambda: blast_section(outdir, scale, tuple(grid_schemes), overrides.get("blast", ()), levels, executor,
+                                        study_part))
+    makers.append(lambda: profile_section(
         "Spherical Riemann problem (Fig. 3)", "sod", "sod", outdir, scale, nu=2, figure="fig3_sod_spherical.png",
         caption=lambda ns, t: (f"Fig. 3. The spherical Riemann problem at t = {t}: velocity, density, pressure and specific "
                             f"internal energy; SPH with N = {ns[0]} against the grid reference solution. The paper: "
                             f"N = {PAPER['sod_n']} against VOLNA."),
         paper_figure="Fig. 3", overrides=overrides.get("sod", ()), executor=executor))
-    timed(lambda: profile_section(
+    makers.append(lambda: profile_section(
         "Point explosion (Fig. 4)", "sedov", "sedov", outdir, scale, statements=(sedov_rows,), figure="fig4_sedov.png",
         caption=lambda ns, t: (f"Fig. 4. The point explosion at t = {t}: velocity, density, pressure and specific internal "
                             f"energy; SPH with N = {ns[0]} against the exact Sedov solution for the energy deposited. "
                             "The paper: N = 20 000, 100 particles in the hot ball."),
         paper_figure="Fig. 4", floor=sedov_floor, overrides=overrides.get("sedov", ()), executor=executor))
-    timed(lambda: profile_section(
+    makers.append(lambda: profile_section(
         "Noh's problem (Fig. 5)", "noh", "noh", outdir, scale, sizes=list(PAPER["noh_sizes"]), fields=("velocity", "density"),
         statements=(noh_rows,), figure="fig5_noh.png",
         caption=lambda ns, t: (f"Fig. 5. Noh's problem in a sphere at t = {t}: velocity and density; SPH with N = "
                             f"{' and '.join(map(str, ns))} against the exact solution (at t = 0.6: the shock at r = 0.2, ρ = 64 behind it). "
                             f"The paper: N = {PAPER['noh_sizes'][0]} and {PAPER['noh_sizes'][1]}."),
         paper_figure="Fig. 5", overrides=overrides.get("noh", ()), executor=executor))
-    timed(lambda: profile_section(
+    makers.append(lambda: profile_section(
         "Adiabatic converging shock (Fig. 6, 7)", "guderley", "guderley", outdir, scale, fields=("velocity", "density"),
         statements=(guderley_rows,), figure="fig6_7_guderley.png",
         caption=lambda ns, t: (f"Fig. 6 and 7. Guderley's converging shock, driven by the exact piston: velocity and "
                                f"density at t = {t} (before and after focusing); SPH with N = {ns[0]} against the exact "
                             "self-similar solution."),
         paper_figure="Fig. 6, 7", overrides=overrides.get("guderley", ()), executor=executor))
-    timed(lambda: profile_section(
+    makers.append(lambda: profile_section(
         "Homothermal converging shock (Fig. 8)", "homothermal", "homothermal", outdir, scale, fields=("velocity", "density"),
         statements=(homothermal_rows,), figure="fig8_homothermal.png",
         caption=lambda ns, t: (f"Fig. 8. The homothermal converging shock (P = c(t)² ρ), driven by the exact piston: "
                                f"velocity and density at t = {t}, before focusing at t = 0; SPH with N = {ns[0]} "
                             "against the exact self-similar solution."),
         paper_figure="Fig. 8", overrides=overrides.get("homothermal", ()), executor=executor))
+    for make in makers:
+        timed(make)
     total = time.perf_counter() - started
     intro = ("Every number below was measured by this run. The paper's column holds what Zubov & Lebedev print: a number, "
              "or the figure in which they show the quantity; the comment says why sph1d's value differs where it does.")
