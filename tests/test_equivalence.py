@@ -56,6 +56,21 @@ def _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph, visc
     ]
 
 
+def _geometries():
+    """The (nu, formulation) pairs that are different schemes (for nu = 0 the formulations are one)."""
+    return [(0, names.FORMULATIONS.name(0))] + [(nu, f) for nu in (1, 2) for f in names.FORMULATIONS]
+
+
+def _by_default(nu, kernel, formulation) -> bool:
+    """Whether a case runs by default: every case of the default kernel, and each other kernel in one geometry
+    (every other geometry in turn), so that the default run compiles a few variants of the loops (each kernel
+    and geometry is one: sph.variants), not one per pair; the whole product runs with -m slow."""
+    default = sph1d.default_config("custom").sph.kernel
+    others = [name for name in names.KERNELS if name != default]
+    geometries = _geometries()
+    return kernel == default or geometries[(2 * others.index(kernel)) % len(geometries)] == (nu, formulation)
+
+
 def _generate():
     """Every accepted combination; EOS, XSPH, viscosity and conductivity rotate so that each of their values
     is paired with each path."""
@@ -71,8 +86,9 @@ def _generate():
             sph1d.load_config("custom", nu=nu, n=N, overrides=overrides)
         except ConfigError:
             continue  # a combination the configuration refuses (e.g. a centre on the right)
-        cases.append(pytest.param(nu, overrides, id=f"nu{nu}-{kernel}-{formulation}-{integrator}-{left}-{right}-{eos}"
-                                                  f"-{viscosity}-c{conductivity}"))
+        marks = () if _by_default(nu, kernel, formulation) else pytest.mark.slow
+        cases.append(pytest.param(nu, overrides, marks=marks, id=f"nu{nu}-{kernel}-{formulation}-{integrator}-{left}-"
+                                                              f"{right}-{eos}-{viscosity}-c{conductivity}"))
     return cases
 
 
@@ -108,6 +124,10 @@ def test_the_cases_cover_every_registered_name():
     assert seen["sph.viscosity"] == set(names.VISCOSITIES)
     assert seen["sph.conductivity"] == {"0.0", "1.0"}
     assert FUSED_CASES and BLOCK_CASES
+    default = [case for case in CASES if not case.marks]
+    kernels = {item.split("=", 1)[1] for case in default for item in case.values[1] if item.startswith("sph.kernel=")}
+    assert kernels == set(names.KERNELS)  # every kernel also in the default run
+    assert {case.values[0] for case in default} == {0, 1, 2}
 
 
 def _simulation(nu, overrides, *extra):
@@ -127,6 +147,9 @@ def test_plain_and_fused_steps_are_the_same(nu, overrides):
     assert isinstance(one, PlainStepper) and isinstance(two, FusedStepper)
     a, rates_a = plain.state, plain.rates
     b, rates_b = fused.state, fused.rates
+    _same(a, b, "initial state")  # the fused path's own rates of the initial state (a step of length zero)
+    for name in RATES:
+        assert np.array_equal(getattr(rates_a, name), getattr(rates_b, name)), f"initial {name}"
     work_a = work_b = 0.0
     for _ in range(STEPS):
         limit_a, limit_b = one.time_step(a, rates_a), two.time_step(b, rates_b)

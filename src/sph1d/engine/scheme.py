@@ -39,6 +39,7 @@ from sph1d.sph.layout import (
     STEP_REPORT, XR, Ends, Scheme,
 )
 from sph1d.sph.physics import through_centre
+from sph1d.sph.variants import loop_constants, specialised
 from sph1d.state import ParticleState
 
 
@@ -126,6 +127,10 @@ class SPHScheme:
             chunk=int(chunk), **{name: float(getattr(sph, name)) for name in SPH_PARAMETERS},
         )
 
+    def compiled(self, function, **options):
+        """``function``, a loop of sph1d.sph, compiled for this scheme's loop constants (sph.variants)."""
+        return specialised(function, loop_constants(self.record), **options)
+
     # -- what the compiled loops read at a time t ------------------------------------------
 
     def ends(self, t: float) -> Ends:
@@ -173,7 +178,7 @@ class SPHScheme:
         state.h = self.smoothing_length(state)
         if self.summation:
             X, first = self._pack(state)
-            state.rho = gather_density(X, first, state.n, self.record)
+            state.rho = self.compiled(gather_density)(X, first, state.n, self.record)
             state.h = self.smoothing_length(state)
         state.p, state.c = self.eos.evaluate(state.rho, state.e, state.t)
         if not self.eos.uses_energy:
@@ -182,7 +187,7 @@ class SPHScheme:
     def _pack(self, state: ParticleState):
         """The packed, ghost-extended array X of ``state`` and the index of its first real particle."""
         S = np.array([getattr(state, name) for name in STATE_ROWS])
-        X, first = pack(S, self.record, self.ends(state.t))
+        X, first = self.compiled(pack)(S, self.record, self.ends(state.t))
         if self.nu > 0 and self.left.ghosts == MIRROR and first > 0 and X[XR, 0] <= 0.0:
             raise ValueError(
                 f"the inner wall at r = {self.left.position(state.t):g} is too close to the axis for mirror ghosts "
@@ -204,7 +209,7 @@ class SPHScheme:
         """Refresh the derived quantities of ``state`` and return its time derivatives (the gather loops)."""
         self.refresh(state)
         X, first = self._pack(state)
-        Q, C = gather_rates(X, first, state.n, self.record)
+        Q, C = self.compiled(gather_rates)(X, first, state.n, self.record)
         compression = Q[QRHO]
         drho = np.zeros_like(compression) if self.summation else compression
         rates = Rates(drho, Q[QU], Q[QE], Q[QX], Q[QV], compression, float(Q[QPL].sum()), float(Q[QPR].sum()))
@@ -212,7 +217,7 @@ class SPHScheme:
             nx = X.shape[1]
             D = np.zeros((2, nx))
             D[1, first:first + state.n] = Q[QU]
-            compatible.ghost_shifts(D, X, self.record, first, state.n, nx)
+            self.compiled(compatible.ghost_shifts)(D, X, self.record, first, state.n, nx)
             compatible.gathers(C, D, Q, first, nx, 0, state.n)
             compatible.finish(Q, D, Q[QE], Q[QE], state.u, first, 0, state.n, 0.0, False, self.eos.uses_energy)
             _, _, rates.power_left, rates.power_right, rates.kick_left, rates.kick_right = (

@@ -197,10 +197,10 @@ class Simulation:
         self.energy_update = energy_update(self.scheme, time_cfg.integrator, path=engine.path, stepping=time_cfg.stepping)
         self.scheme.record = self.scheme.record._replace(energy=names.ENERGIES.code(self.energy_update))
         self.state = initial_state(config, self.eos)
-        self.rates = self.scheme.rates(self.state)
         self.stepper = make_stepper(self.scheme, self.integrator, self.state.n, path=engine.path,
                                     stepping=time_cfg.stepping, threads=engine.threads,
                                     parallel_from=engine.parallel_from)
+        self.rates = self.stepper.rates_of(self.state)
         self.initial = self.state.copy()
         self._check(self.state, 0)
         self._resume = None  # a Checkpoint to continue from (from_snapshot)

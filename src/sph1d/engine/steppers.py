@@ -54,6 +54,7 @@ from sph1d.sph.layout import (
     RATE_ROWS, RING, SM, SR, STATE_ROWS, SUBSTEPS, SUSPECT, TOTAL_LEFT, TOTAL_RIGHT, UPDATES, WALL_TOO_CLOSE,
     WORK_LEFT, WORK_RIGHT, BATCH_TOTALS,
 )
+from sph1d.sph.variants import loop_constants
 from sph1d.state import ParticleState
 
 log = logging.getLogger(__name__)
@@ -115,6 +116,10 @@ class GlobalStepper:
 
     def start(self, state: ParticleState, rates: Rates) -> None:
         self.state, self.rates = state, rates
+
+    def rates_of(self, state: ParticleState) -> Rates:
+        """Refresh ``state`` in place (h, density, pressure, sound speed) and return its rates."""
+        return self.scheme.rates(state)
 
     def checkpoint(self) -> dict[str, np.ndarray]:
         """The rates of the present state (copies; absent optional fields left out)."""
@@ -233,7 +238,7 @@ class FusedStepper(GlobalStepper):
         self.threads = int(threads)
         self.record = tuple(scheme.record._replace(vector=bool(vector)))
         self._leapfrog = scheme.record.integrator == fused.LEAPFROG
-        self._function = fused.fused_step_parallel if self.threads > 1 else fused.fused_step
+        self._function = fused.fused_step(loop_constants(self.record), self.threads > 1)
         self._S = [np.zeros((len(STATE_ROWS), n)), np.zeros((len(STATE_ROWS), n))]
         self._rows = [tuple(S) for S in self._S]  # fixed row views: a state's arrays are these
         self._Q = [np.zeros((len(RATE_ROWS), n)), np.zeros((len(RATE_ROWS), n))]
@@ -267,6 +272,20 @@ class FusedStepper(GlobalStepper):
             Q[QEO], Q[QEK] = rates.de_open, rates.de_kick
         self._limit = None
         return 0
+
+    def rates_of(self, state: ParticleState) -> Rates:
+        """Refresh ``state`` in place and return its rates, as ``SPHScheme.rates`` does, by a step of length
+        zero: the same numbers (the kick and drift add zeros), and the plain path is not compiled.  The
+        compatible update takes its first opening kick's rates from the plain path."""
+        if self._compatible:
+            return self.scheme.rates(state)
+        zeros = np.zeros(state.n)
+        new, rates, _, _ = self.step(state, Rates(zeros, zeros, zeros, zeros, zeros, zeros, 0.0, 0.0), 0.0)
+        for name in STATE_ROWS:
+            setattr(state, name, getattr(new, name).copy())
+        self._limit = None
+        return Rates(*(np.array(getattr(rates, name)) for name in ("drho", "du", "de", "drift", "vsig", "compression")),
+                     rates.power_left, rates.power_right)
 
     def time_step(self, state, rates) -> StepLimit:
         if self._limit is not None and self._limit[0] is state.r:
@@ -334,10 +353,8 @@ class BlockStepper:
         self.record = tuple(scheme.record._replace(vector=bool(vector)))
         self.chunk = scheme.record.chunk
         self.threads = int(threads)
-        if self.threads > 1:  # the chunks' densities and rates side by side
-            self._substep, self._run = substeps.block_substep_parallel, substeps.block_run_parallel
-        else:
-            self._substep, self._run = substeps.block_substep, substeps.block_run
+        # with threads, the chunks' densities and rates side by side
+        self._substep, self._run = substeps.block_steps(loop_constants(self.record), self.threads > 1)
         self.work = substeps.block_work(n, self.chunk, 64)
         self.ring = 1
 
@@ -352,6 +369,10 @@ class BlockStepper:
         ghosts = int(max(report[NEED_LEFT], report[NEED_RIGHT]) * 1.5) + 16
         room = substeps.block_work(self.n, self.chunk, ghosts)
         self.work = self.work._replace(X=room.X, reach=room.reach)
+
+    def rates_of(self, state: ParticleState) -> Rates:
+        """Refresh ``state`` in place (h, density, pressure, sound speed) and return its rates."""
+        return self.scheme.rates(state)
 
     def start(self, state: ParticleState, rates: Rates) -> None:
         """Take a synchronised state and its rates."""

@@ -231,7 +231,7 @@ def _ring_far(kind, r, rp, h):
     return 4.0 * norm * value, 4.0 * norm * k_r, 4.0 * norm * k_rp
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", inline="always")
 def averaged_kernel(nu, kind, r, rp, h):
     """Averaged kernel K(r, r'; h) with full angle, and (dK/dr, dK/dr'), for nu = 2 (shell) or 1 (ring).
 

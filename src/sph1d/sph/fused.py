@@ -24,8 +24,9 @@ done per tile of ``TILE`` real particles, each tile writing only its own
 entries, so the tiles can run on several threads (``prange``) with the same
 results: no atomics, no sums across tiles except the minimum of the time
 step and the few terms of the boundary power, taken after the tiles in
-order.  :func:`fused_step` and :func:`fused_step_parallel` are the same
-function compiled twice (:mod:`sph1d.sph.variants`).
+order.  :func:`fused_step` compiles the step for a run's loop constants,
+serially or on threads: the same function, the same numbers
+(:mod:`sph1d.sph.variants`).
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ import numpy as np
 from numba import njit, prange
 
 from sph1d.names import INTEGRATORS
-from sph1d.sph import compatible
+from sph1d.sph.compatible import floor, finish, gathers, ghost_shifts, powers, shifts
 from sph1d.sph.eos import eos_rows
 from sph1d.sph.ghosts import fill_fields, fill_geometry, fill_ghosts, wall_needed, wall_reach
 from sph1d.sph.layout import (
@@ -47,7 +48,7 @@ from sph1d.sph.layout import (
 from sph1d.sph.neighbours import offsets_needed, own_reach, spans
 from sph1d.sph.physics import checks, limits, spacing_h, through_centre
 from sph1d.sph.tiles import COMPATIBLE, SPAN_OFFSETS, TILE, tile_density, tile_rates
-from sph1d.sph.variants import compiled
+from sph1d.sph.variants import ENERGY, NU, specialised
 
 EULER = INTEGRATORS.code("euler")
 LEAPFROG = INTEGRATORS.code("leapfrog")
@@ -101,21 +102,21 @@ def kick_drift(P, dt, S0, Q0, S1, H, lo, hi):
     evaluation sets it; m is constant and both buffers hold it.)
     """
     half = 0.5 * dt
-    if P.energy == COMPATIBLE:  # de of the opening kick at its centred velocities (sph.compatible)
+    if ENERGY == COMPATIBLE:  # de of the opening kick at its centred velocities (sph.compatible)
         shift = 0.25 * dt if P.integrator == LEAPFROG else half
         for i in range(lo, hi):
             de = Q0[QEO, i] + shift * Q0[QEK, i]
             u = S0[SU, i] + (half if P.integrator == LEAPFROG else dt) * Q0[QU, i]
             if P.integrator == LEAPFROG:
-                e_half = compatible.floor(S0[SE, i] + half * de, u)
+                e_half = floor(S0[SE, i] + half * de, u)
                 H[HU, i] = u
                 H[HE, i] = e_half
                 S1[SR, i] = S0[SR, i] + dt * (u + Q0[QX, i])
                 S1[SU, i] = u + half * Q0[QU, i]
-                S1[SE, i] = compatible.floor(e_half + half * de, u)
+                S1[SE, i] = floor(e_half + half * de, u)
             else:
                 S1[SU, i] = u
-                S1[SE, i] = compatible.floor(S0[SE, i] + dt * de, u)
+                S1[SE, i] = floor(S0[SE, i] + dt * de, u)
                 S1[SR, i] = S0[SR, i] + dt * (u + Q0[QX, i])
     elif P.integrator == LEAPFROG:
         for i in range(lo, hi):
@@ -213,15 +214,15 @@ def _finish(P, eos_params, dt, S1, Q1, W, t, n_left, nx):
     hi = min(n, (t + 1) * TILE)
     half = 0.5 * dt
     leapfrog = P.integrator == LEAPFROG
-    if P.energy == COMPATIBLE:
-        compatible.finish(Q1, D, H[HE], S1[SE], H[HU], n_left, lo, hi, dt, leapfrog, P.uses_energy)
+    if ENERGY == COMPATIBLE:
+        finish(Q1, D, H[HE], S1[SE], H[HU], n_left, lo, hi, dt, leapfrog, P.uses_energy)
         (tiles[TILE_CLOSE_LEFT, t], tiles[TILE_CLOSE_RIGHT, t], tiles[TILE_POWER_LEFT, t], tiles[TILE_POWER_RIGHT, t],
-         tiles[TILE_KICK_LEFT, t], tiles[TILE_KICK_RIGHT, t]) = compatible.powers(
+         tiles[TILE_KICK_LEFT, t], tiles[TILE_KICK_RIGHT, t]) = powers(
             Q1, C, D, S1[SM], n_left, n, nx, lo, hi, dt, leapfrog)
     if leapfrog:
         for i in range(lo, hi):
             S1[SU, i] = H[HU, i] + half * Q1[QU, i]
-        if P.energy != COMPATIBLE:
+        if ENERGY != COMPATIBLE:
             for i in range(lo, hi):
                 S1[SE, i] = H[HE, i] + half * Q1[QE, i]
         eos_rows(P, eos_params, S1, lo, hi)
@@ -294,10 +295,10 @@ def _fused_step(S0, Q0, S1, Q1, work, scheme, ends_now, eos_params, dt):
     report[GHOSTS_RIGHT] = n_right
     if nx > X.shape[1]:
         return GROW
-    if P.nu > 0 and n_left > 0 and 2.0 * ends.x_left - r[n_left - 1] <= 0.0:
+    if NU > 0 and n_left > 0 and 2.0 * ends.x_left - r[n_left - 1] <= 0.0:
         return WALL_TOO_CLOSE
     for t in prange(nt):
-        fill_geometry(X, S1, n_left, P.nu, t * TILE, min(n, (t + 1) * TILE))
+        fill_geometry(X, S1, n_left, NU, t * TILE, min(n, (t + 1) * TILE))
     fill_ghosts(X, S1, n_left, n_right, P, ends)
     ntx = (nx + TILE - 1) // TILE
     for t in prange(ntx):
@@ -307,8 +308,7 @@ def _fused_step(S0, Q0, S1, Q1, work, scheme, ends_now, eos_params, dt):
         g = max(g, tile_ints[X_REACH, t])
     for t in prange(nt):
         tile_ints[OFFSETS, t] = offsets_needed(reach, n_left + t * TILE, n_left + min(n, (t + 1) * TILE), g, 0, nx)
-    compatible_update = P.energy == COMPATIBLE
-    if compatible_update:  # C must keep every pair's c_ij
+    if ENERGY == COMPATIBLE:  # C must keep every pair's c_ij
         k_most = 0
         for t in range(nt):
             k_most = max(k_most, tile_ints[OFFSETS, t])
@@ -336,12 +336,12 @@ def _fused_step(S0, Q0, S1, Q1, work, scheme, ends_now, eos_params, dt):
         pl, pr = tile_rates(X, Q1, C, tile_spans, nx, n_left, n_left + n, lo, hi, k_max, P)
         tiles[TILE_POWER_LEFT, t] = pl
         tiles[TILE_POWER_RIGHT, t] = pr
-    if compatible_update:  # the two gathers over every pair's c_ij
+    if ENERGY == COMPATIBLE:  # the two gathers over every pair's c_ij
         for t in prange(nt):
-            compatible.shifts(D, Q1, H[HU], S1[SU], n_left, t * TILE, min(n, (t + 1) * TILE), dt, P.integrator == LEAPFROG)
-        compatible.ghost_shifts(D, X, P, n_left, n, nx)
+            shifts(D, Q1, H[HU], S1[SU], n_left, t * TILE, min(n, (t + 1) * TILE), dt, P.integrator == LEAPFROG)
+        ghost_shifts(D, X, P, n_left, n, nx)
         for t in prange(nt):
-            compatible.gathers(C, D, Q1, n_left, nx, t * TILE, min(n, (t + 1) * TILE))
+            gathers(C, D, Q1, n_left, nx, t * TILE, min(n, (t + 1) * TILE))
     # 5. closing kick, EOS, time step, checks
     for t in prange(nt):
         _finish(P, eos_params, dt, S1, Q1, W, t, n_left, nx)
@@ -368,7 +368,7 @@ def _fused_step(S0, Q0, S1, Q1, work, scheme, ends_now, eos_params, dt):
     report[CLOSE_RIGHT] = power_right
     report[KICK_LEFT] = 0.0
     report[KICK_RIGHT] = 0.0
-    if compatible_update:
+    if ENERGY == COMPATIBLE:
         for row, slot in ((TILE_CLOSE_LEFT, CLOSE_LEFT), (TILE_CLOSE_RIGHT, CLOSE_RIGHT), (TILE_KICK_LEFT, KICK_LEFT),
                           (TILE_KICK_RIGHT, KICK_RIGHT)):
             total = 0.0
@@ -389,8 +389,10 @@ def _tile_spans(spans_kept, t, X, reach, a, b, k_max, nx):
     return out
 
 
-fused_step = compiled(_fused_step, "fused_step", parallel=False)
-fused_step_parallel = compiled(_fused_step, "fused_step_parallel", parallel=True)
+def fused_step(constants, parallel: bool):
+    """:func:`_fused_step` compiled for the loop constants of a run (sph.variants), on threads if ``parallel``."""
+    return specialised(_fused_step, constants, name="fused_step_parallel" if parallel else "fused_step",
+                       parallel=parallel)
 
 
 @njit(cache=True, error_model="numpy")

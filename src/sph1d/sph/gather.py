@@ -19,6 +19,7 @@ from sph1d.sph.layout import (
     QE, QKL, QKR, QPL, QPR, QRHO, QS, QU, QV, QX, RATE_ROWS, XC, XH, XM, XMU, XR, XU,
 )
 from sph1d.sph.neighbours import neighbour_windows
+from sph1d.sph.variants import ENERGY, KERNEL, NU
 from sph1d.sph.physics import (
     classical_density_term, classical_terms, density_term, interact, load_pair, near_axis, pair_h, pair_terms,
     sound_signal,
@@ -40,22 +41,21 @@ def rates_row(X, Q, C, o, i, jlo, jhi, axis_i, P):
     s_e = 0.0
     s_x = 0.0
     s_s = 0.0
-    compatible = P.energy == COMPATIBLE
     half = (C.shape[0] - 1) // 2
     v = sound_signal(P, X[XC, i])
     for j in range(jlo, jhi + 1):
         if (j == i and not axis_i) or not interact(X[XR, i] - X[XR, j], 0.5 * (X[XH, i] + X[XH, j])):
             continue
-        if axis_i:  # a call: the averaged kernel is compiled once
+        if NU > 0 and axis_i:  # a call: the averaged kernel is compiled once
             near, t_rho, t_u, t_e, t_x, v, s, c = pair_terms(X, i, j, P, v, axis_i, j == i)
         else:  # inlined: a call per classical pair would cost more than its terms
-            near, t_rho, t_u, t_e, t_x, v, s, c = classical_terms(load_pair(X, i, j, P.nu), P, v, P.nu, P.kernel)
+            near, t_rho, t_u, t_e, t_x, v, s, c = classical_terms(load_pair(X, i, j, NU), P, v, NU, KERNEL)
         s_rho += t_rho
         s_u += t_u
         s_e += t_e
         if P.xsph != 0.0 and j != i:
             s_x += t_x
-        if compatible:
+        if ENERGY == COMPATIBLE:
             s_s += s
             C[half + j - i, o] = c
     Q[QRHO, o] = s_rho
@@ -63,7 +63,7 @@ def rates_row(X, Q, C, o, i, jlo, jhi, axis_i, P):
     Q[QE, o] = s_e
     Q[QX, o] = s_x
     Q[QV, o] = v
-    if compatible:
+    if ENERGY == COMPATIBLE:
         Q[QS, o] = s_s
 
 
@@ -94,7 +94,7 @@ def ghost_power(X, Q, o, i, jlo, jhi, first, last, axis_i, P):
     mi = X[XM, i]
     Q[QPL, o] = mi * (ui * gl_u + gl_e)
     Q[QPR, o] = mi * (ui * gr_u + gr_e)
-    if P.energy == COMPATIBLE:
+    if ENERGY == COMPATIBLE:
         Q[QKL, o] = mi * (gl_u + gl_s)
         Q[QKR, o] = mi * (gr_u + gr_s)
 
@@ -103,7 +103,7 @@ def ghost_power(X, Q, o, i, jlo, jhi, first, last, axis_i, P):
 def density_row(X, i, jlo, jhi, axis_i, P):
     """The summation density of particle i of X over the neighbours jlo..jhi (inclusive)."""
     s = 0.0
-    if axis_i:
+    if NU > 0 and axis_i:
         for j in range(jlo, jhi + 1):
             s += density_term(X, i, j, P, axis_i)
     else:
@@ -111,7 +111,7 @@ def density_row(X, i, jlo, jhi, axis_i, P):
             d = X[XR, i] - X[XR, j]
             hij = pair_h(X[XH, i], X[XH, j])
             if interact(d, hij):  # (the window reaches further than most pairs)
-                s += classical_density_term(d, hij, X[XMU, j], P.kernel)
+                s += classical_density_term(d, hij, X[XMU, j], KERNEL)
     return s
 
 
@@ -126,10 +126,12 @@ def gather_rates(X, first, n, P):
     lo, hi = neighbour_windows(X[XR], X[XH])
     Q = np.zeros((len(RATE_ROWS), n))
     half = 0
-    if P.energy == COMPATIBLE:
+    columns = 0
+    if ENERGY == COMPATIBLE:
         for i in range(first, first + n):
             half = max(half, i - lo[i], hi[i] - i)
-    C = np.zeros((2 * half + 1, n if P.energy == COMPATIBLE else 0))
+        columns = n
+    C = np.zeros((2 * half + 1, columns))
     for i in range(first, first + n):
         axis_i = near_axis(P, X[XR, i], X[XH, i])
         rates_row(X, Q, C, i - first, i, lo[i], hi[i], axis_i, P)

@@ -30,6 +30,7 @@ from sph1d.sph.kernels import power
 from sph1d.sph.layout import (
     MIRROR, NX, PERIODIC, SC, SE, SH, SM, SP, SR, SRHO, SU, XA, XC, XE, XH, XM, XMU, XP, XR, XRHO, XRNU, XU, XW,
 )
+from sph1d.sph.variants import NU
 
 
 @njit(cache=True, error_model="numpy")
@@ -110,7 +111,7 @@ def _shift(X, S, k, slot, shift):
 def fill_ghosts(X, S, n_left, n_right, P, ends):
     """The ghosts of both ends of the real particles S into X, with their derived rows."""
     n = S.shape[1]
-    nu = P.nu
+    nu = NU
     period = ends.x_right - ends.x_left
     for g in range(n_left):
         if P.left == MIRROR:
@@ -171,7 +172,7 @@ def pack(S, P, ends):
     n = S.shape[1]
     n_left, n_right = ghost_counts(S[SR], S[SH], P, ends)
     X = np.empty((NX, n_left + n + n_right))
-    fill_geometry(X, S, n_left, P.nu, 0, n)
+    fill_geometry(X, S, n_left, NU, 0, n)
     fill_fields(X, S, n_left, 0, n)
     fill_ghosts(X, S, n_left, n_right, P, ends)
     return X, n_left

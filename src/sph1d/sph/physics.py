@@ -114,6 +114,7 @@ from numba import njit
 from sph1d.names import FORMULATIONS, VISCOSITIES
 from sph1d.sph.averaged import averaged_kernel
 from sph1d.sph.kernels import SIGMA, power, shape
+from sph1d.sph.variants import FORMULATION, KERNEL, NU
 from sph1d.sph.layout import (
     NEGATIVE_ENERGY, NOT_FINITE, NOT_POSITIVE, XA, XC, XE, XH, XM, XMU, XP, XR, XRHO, XRNU, XU, XW,
 )
@@ -126,9 +127,9 @@ RADIAL = VISCOSITIES.code("radial")
 @njit(cache=True, error_model="numpy", inline="always")
 def near_axis(P, r, h):
     """True where particle i uses the averaged kernel as its own formula (every particle of Omang's)."""
-    if P.nu == 0:
+    if NU == 0:
         return False
-    if P.formulation == OMANG:
+    if FORMULATION == OMANG:
         return True
     return r < P.axis_factor * h
 
@@ -334,11 +335,11 @@ def pair_terms(X, i, j, P, v, axis_i, same):
     where they can (then the compiler drops, e.g., the divisions by
     r^nu = 1 of the planar case).
     """
-    p = load_pair(X, i, j, P.nu)
-    if axis_i:
-        kval, k_i, k_j = averaged_kernel(P.nu, P.kernel, p.ri, p.rj, pair_h(p.hi, p.hj))
-        return averaged_terms(p, P, v, same, P.nu, P.kernel, k_i, k_j)
-    return classical_terms(p, P, v, P.nu, P.kernel)
+    p = load_pair(X, i, j, NU)
+    if NU > 0 and axis_i:
+        kval, k_i, k_j = averaged_kernel(NU, KERNEL, p.ri, p.rj, pair_h(p.hi, p.hj))
+        return averaged_terms(p, P, v, same, NU, KERNEL, k_i, k_j)
+    return classical_terms(p, P, v, NU, KERNEL)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -363,9 +364,9 @@ def density_term(X, i, j, P, axis_i):
     as :func:`pair_terms`."""
     ri, rj = X[XR, i], X[XR, j]
     hij = pair_h(X[XH, i], X[XH, j])
-    if axis_i:
-        return averaged_density_term(ri - rj, hij, X[XM, j], averaged_kernel(P.nu, P.kernel, ri, rj, hij)[0])
-    return classical_density_term(ri - rj, hij, X[XMU, j], P.kernel)
+    if NU > 0 and axis_i:
+        return averaged_density_term(ri - rj, hij, X[XM, j], averaged_kernel(NU, KERNEL, ri, rj, hij)[0])
+    return classical_density_term(ri - rj, hij, X[XMU, j], KERNEL)
 
 
 @njit(cache=True, error_model="numpy", inline="always")

@@ -33,8 +33,8 @@ for blast waves.
 
 The density, EOS, rates and checks are the stages of the fused step
 (:mod:`sph1d.sph.tiles`, :mod:`sph1d.sph.ghosts`) on the index ranges of
-the rings.  With threads (``block_substep_parallel``,
-``block_run_parallel``) the densities of the ring chunks, then the rates and
+the rings.  With threads (:func:`block_steps` with ``parallel``) the
+densities of the ring chunks, then the rates and
 closing kicks of the active chunks, run side by side, each chunk writing
 only its own entries; what is summed over chunks is summed afterwards in
 chunk order, so the numbers are those of the serial functions bit for bit.
@@ -62,7 +62,7 @@ from sph1d.sph.layout import (
 from sph1d.sph.neighbours import offsets_needed, own_reach, spans
 from sph1d.sph.physics import checks, limits, through_centre
 from sph1d.sph.tiles import tile_density, tile_rates
-from sph1d.sph.variants import compiled
+from sph1d.sph.variants import NU, specialised
 
 CHUNK = 256  # particles per chunk by default (fewer: more chunk edges, where the energy error arises)
 LEVELS = 40  # a top step is 2**LEVELS ticks: the finest step is Delta / 2**40
@@ -305,13 +305,13 @@ def _block_substep(work, scheme, ends_now, eos_params, clock):
         nx = n_left + n + n_right
         if nx > X.shape[1]:
             return GROW
-        if P.nu > 0 and n_left > 0 and 2.0 * ends.x_left - r[n_left - 1] <= 0.0:
+        if NU > 0 and n_left > 0 and 2.0 * ends.x_left - r[n_left - 1] <= 0.0:
             return WALL_TOO_CLOSE
         # the geometry of the rings in X, and the reach of every particle in them
         for c in range(nc):
             lo, hi = chunk_range(c, n, chunk)
             if ACTIVE_CHUNK <= marks[c] <= GEOMETRY_RING:
-                fill_geometry(X, E, n_left, P.nu, lo, hi)
+                fill_geometry(X, E, n_left, NU, lo, hi)
             elif marks[c] == POSITION_RING:
                 for i in range(lo, hi):  # positions only: where the reach of the ring ends
                     X[XR, n_left + i] = E[SR, i]
@@ -588,7 +588,7 @@ def _block_run(work, scheme, ends_now, eos_params, clock, end, max_substeps, tot
     totals[FINEST_LEVEL] = 0.0
     status = OK
     while True:
-        status = block_substep(work, scheme, ends_now, eos_params, (tau, dtick, delta, dt_floor, ring))
+        status = _block_substep(work, scheme, ends_now, eos_params, (tau, dtick, delta, dt_floor, ring))
         totals[LAST_TICK] = tau
         if status != OK:
             break
@@ -605,8 +605,10 @@ def _block_run(work, scheme, ends_now, eos_params, clock, end, max_substeps, tot
     return status
 
 
-# serial and threaded (the density and rates of the chunks side by side, the same numbers bit for bit)
-block_substep = compiled(_block_substep, "block_substep", parallel=False)
-block_substep_parallel = compiled(_block_substep, "block_substep_parallel", parallel=True)
-block_run = compiled(_block_run, "block_run", parallel=False)
-block_run_parallel = compiled(_block_run, "block_run_parallel", parallel=False, block_substep=block_substep_parallel)
+def block_steps(constants, parallel: bool):
+    """(substep, run): :func:`_block_substep` and :func:`_block_run` compiled for the loop constants of a run
+    (sph.variants); with ``parallel`` the densities and rates of a substep's chunks side by side on threads
+    (the same numbers bit for bit)."""
+    suffix = "_parallel" if parallel else ""
+    substep = specialised(_block_substep, constants, name="block_substep" + suffix, parallel=parallel)
+    return substep, specialised(_block_run, constants, name="block_run" + suffix, _block_substep=substep)

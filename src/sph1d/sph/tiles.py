@@ -29,6 +29,7 @@ from sph1d.sph.gather import COMPATIBLE, density_row, ghost_power, rates_row
 from sph1d.sph.kernels import CUBIC
 from sph1d.sph.layout import QE, QKL, QKR, QPL, QPR, QRHO, QU, QV, QX, XC, XH, XM, XMU, XR
 from sph1d.sph.averaged import shell_kernel
+from sph1d.sph.variants import ENERGY, FORMULATION, KERNEL, NU, VECTOR
 from sph1d.sph.physics import (
     OMANG, averaged_density_term, averaged_terms, classical_density_term, classical_terms, load_pair, near_axis,
     pair_h, sound_signal,
@@ -45,7 +46,6 @@ def _classical_offset(X, Q, first, lo, hi, k, P, nu, xsph_on):
     ``nu`` and ``xsph_on`` are literals at the call: the compiler drops the
     divisions by r^nu = 1 of the planar case and the unused XSPH terms.
     """
-    kind = P.kernel
     i0 = uint64(lo)
     j0 = uint64(lo + k)
     o0 = uint64(lo - first)
@@ -53,7 +53,7 @@ def _classical_offset(X, Q, first, lo, hi, k, P, nu, xsph_on):
         i = i0 + t
         j = j0 + t
         o = o0 + t
-        near, t_rho, t_u, t_e, t_x, v, s, c = classical_terms(load_pair(X, i, j, nu), P, Q[QV, o], nu, kind)
+        near, t_rho, t_u, t_e, t_x, v, s, c = classical_terms(load_pair(X, i, j, nu), P, Q[QV, o], nu, KERNEL)
         Q[QRHO, o] += t_rho if near else 0.0
         Q[QU, o] += t_u if near else 0.0
         Q[QE, o] += t_e if near else 0.0
@@ -114,14 +114,10 @@ def _classical_tile(X, Q, spans, first, a, b, k_max, P):
         if k == 0 or hi <= lo:
             continue
         # literal flags: the compiler drops the divisions by r^nu = 1 and the unused XSPH terms
-        if P.nu == 0 and xsph_on:
-            _classical_offset(X, Q, first, lo, hi, k, P, 0, True)
-        elif P.nu == 0:
-            _classical_offset(X, Q, first, lo, hi, k, P, 0, False)
-        elif xsph_on:
-            _classical_offset(X, Q, first, lo, hi, k, P, P.nu, True)
+        if xsph_on:
+            _classical_offset(X, Q, first, lo, hi, k, P, NU, True)
         else:
-            _classical_offset(X, Q, first, lo, hi, k, P, P.nu, False)
+            _classical_offset(X, Q, first, lo, hi, k, P, NU, False)
 
 
 @njit(cache=True, error_model="numpy")
@@ -143,7 +139,7 @@ def _averaged_tile(X, Q, spans, first, a, b, k_max, P):
 
 
 @njit(cache=True, error_model="numpy")
-def _classical_density_tile(X, rho, spans, first, a, b, k_max, kind):
+def _classical_density_tile(X, rho, spans, first, a, b, k_max):
     """rho_i = sum_j mu_j W(r_i - r_j; h_ij) for the real particles a..b-1, offset-major."""
     for i in range(a, b):
         rho[i - first] = 0.0
@@ -156,7 +152,7 @@ def _classical_density_tile(X, rho, spans, first, a, b, k_max, kind):
         for t in range(uint64(max(hi - lo, 0))):
             i = i0 + t
             j = j0 + t
-            rho[o0 + t] += classical_density_term(X[XR, i] - X[XR, j], pair_h(X[XH, i], X[XH, j]), X[XMU, j], kind)
+            rho[o0 + t] += classical_density_term(X[XR, i] - X[XR, j], pair_h(X[XH, i], X[XH, j]), X[XMU, j], KERNEL)
 
 
 @njit(cache=True, error_model="numpy")
@@ -177,38 +173,28 @@ def _averaged_density_tile(X, rho, spans, first, a, b, k_max):
             rho[o0 + t] += averaged_density_term(ri - rj, hij, X[XM, j], shell_kernel(CUBIC, ri, rj, hij)[0])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def _averaged_vector(P):
-    """The sphere's averaged-kernel pairs of the Omang formulation, cubic spline: vectorised (not with
-    the compatible energy update: its variants of these loops doubled the compile time)."""
-    return P.vector and P.nu == 2 and P.kernel == CUBIC and P.formulation == OMANG and P.energy != COMPATIBLE
-
-
-@njit(cache=True, error_model="numpy", inline="always")
-def _classical_vector(P):
-    """Classical pairs (the paper's formulation, every planar pair): vectorised (not with the compatible
-    energy update)."""
-    return P.vector and not (P.nu > 0 and P.formulation == OMANG) and P.energy != COMPATIBLE
+# Which pairs the tiles sum offset-major (SIMD code): the classical pairs (the paper's formulation, every planar
+# pair) and the sphere's averaged-kernel pairs of the Omang formulation with the cubic spline; not with the
+# compatible energy update (its variants of these loops doubled the compile time).  The conditions are written
+# on the loop constants in each ``if`` (sph.variants), so that numba drops the other branches.
 
 
 @njit(cache=True, error_model="numpy")
 def tile_density(X, rho, spans, nx, first, a, b, k_max, P):
     """Summation density of the real particles a..b-1 (real indices) into rho[a..b-1]."""
-    if _averaged_vector(P):
+    if VECTOR and NU == 2 and KERNEL == CUBIC and FORMULATION == OMANG and ENERGY != COMPATIBLE:
         _averaged_density_tile(X, rho, spans, first, first + a, first + b, k_max)
-        return
-    if _classical_vector(P):
-        _classical_density_tile(X, rho, spans, first, first + a, first + b, k_max, P.kernel)
-        if P.nu == 0:
-            return
+    elif VECTOR and not (NU > 0 and FORMULATION == OMANG) and ENERGY != COMPATIBLE:
+        _classical_density_tile(X, rho, spans, first, first + a, first + b, k_max)
+        if NU > 0:
+            for i in range(first + a, first + b):
+                axis_i = near_axis(P, X[XR, i], X[XH, i])
+                if axis_i:
+                    rho[i - first] = density_row(X, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, axis_i, P)
+    else:
         for i in range(first + a, first + b):
             axis_i = near_axis(P, X[XR, i], X[XH, i])
-            if axis_i:
-                rho[i - first] = density_row(X, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, axis_i, P)
-        return
-    for i in range(first + a, first + b):
-        axis_i = near_axis(P, X[XR, i], X[XH, i])
-        rho[i - first] = density_row(X, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, axis_i, P)
+            rho[i - first] = density_row(X, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, axis_i, P)
 
 
 @njit(cache=True, error_model="numpy")
@@ -218,19 +204,21 @@ def tile_rates(X, Q, C, spans, nx, first, last, a, b, k_max, P):
     The compatible energy update: also the pairs' c_ij into C (columns a..b-1, offsets up to k_max,
     which C must have room for) and s_i into Q[QS].
     """
-    classical = _classical_vector(P)
-    averaged = _averaged_vector(P)
-    if P.energy == COMPATIBLE:
+    if ENERGY == COMPATIBLE:
         C[:, a:b] = 0.0
-    if classical:
-        _classical_tile(X, Q, spans, first, first + a, first + b, k_max, P)
-    elif averaged:
+    if VECTOR and NU == 2 and KERNEL == CUBIC and FORMULATION == OMANG and ENERGY != COMPATIBLE:
         _averaged_tile(X, Q, spans, first, first + a, first + b, k_max, P)
-    if (P.nu > 0 or not classical) and not averaged:
+    elif VECTOR and not (NU > 0 and FORMULATION == OMANG) and ENERGY != COMPATIBLE:
+        _classical_tile(X, Q, spans, first, first + a, first + b, k_max, P)
+        if NU > 0:
+            for i in range(first + a, first + b):
+                axis_i = near_axis(P, X[XR, i], X[XH, i])
+                if axis_i:
+                    rates_row(X, Q, C, i - first, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, axis_i, P)
+    else:
         for i in range(first + a, first + b):
             axis_i = near_axis(P, X[XR, i], X[XH, i])
-            if axis_i or not classical:
-                rates_row(X, Q, C, i - first, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, axis_i, P)
+            rates_row(X, Q, C, i - first, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, axis_i, P)
     for o in range(a, b):
         Q[QX, o] = P.xsph * Q[QX, o]
         Q[QPL, o] = 0.0

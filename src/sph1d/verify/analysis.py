@@ -27,12 +27,14 @@ from numba import njit
 from sph1d.names import KERNELS
 from sph1d.sph.averaged import averaged_kernel
 from sph1d.sph.kernels import w1
+from sph1d.sph.variants import KERNEL, NU, specialised
 from sph1d.state import ParticleState
 
 
 @njit(cache=True, error_model="numpy")
-def _smooth_sum(nu, x, r, weight, values, h, kind):
-    """sum_i weight_i values_i W(x - r_i; h_i) (nu = 0) or K(x, r_i; h_i), for sorted x and r."""
+def _smooth_sum(x, r, weight, values, h):
+    """sum_i weight_i values_i W(x - r_i; h_i) (NU = 0) or K(x, r_i; h_i), for sorted x and r (the kernel
+    KERNEL; both loop constants, sph.variants)."""
     out = np.zeros(x.size)
     h_max = h.max()
     lo = 0
@@ -42,10 +44,10 @@ def _smooth_sum(nu, x, r, weight, values, h, kind):
         i = lo
         total = 0.0
         while i < r.size and r[i] < x[k] + 2.0 * h_max:
-            if nu == 0:
-                total += weight[i] * values[i] * w1(kind, x[k] - r[i], h[i])
+            if NU == 0:
+                total += weight[i] * values[i] * w1(KERNEL, x[k] - r[i], h[i])
             else:
-                total += weight[i] * values[i] * averaged_kernel(nu, kind, x[k], r[i], h[i])[0]
+                total += weight[i] * values[i] * averaged_kernel(NU, KERNEL, x[k], r[i], h[i])[0]
             i += 1
         out[k] = total
     return out
@@ -87,10 +89,10 @@ def smoothed(state: ParticleState, x, field: str = "density", *, nu: int = 0,
     order = np.argsort(r, kind="stable")
     sorted_x = np.argsort(x, kind="stable")
     out = np.empty(x.size)
-    out[sorted_x] = _smooth_sum(
-        nu, np.ascontiguousarray(np.abs(x[sorted_x]) if nu else x[sorted_x]), np.ascontiguousarray(r[order]),
-        np.concatenate(parts_w)[order], np.concatenate(parts_f)[order],
-        np.concatenate(parts_h)[order], KERNELS.code(kernel),
+    smooth_sum = specialised(_smooth_sum, {"NU": nu, "KERNEL": KERNELS.code(kernel)})
+    out[sorted_x] = smooth_sum(
+        np.ascontiguousarray(np.abs(x[sorted_x]) if nu else x[sorted_x]), np.ascontiguousarray(r[order]),
+        np.concatenate(parts_w)[order], np.concatenate(parts_f)[order], np.concatenate(parts_h)[order],
     )
     return out
 
