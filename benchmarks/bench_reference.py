@@ -2,6 +2,8 @@
 
     python benchmarks/bench_reference.py speed [--cells 8192] [--repeat 3]
     python benchmarks/bench_reference.py table [--reference-scheme lagrange2] [--reference-cells 32768]
+    python benchmarks/bench_reference.py reference [--cells 16384 32768]
+    python benchmarks/bench_reference.py resolution [--cells 4096 ... 65536] [--sph-error 3.1e-3] [--problem blast --nu 0]
 
 ``speed``: cell-updates per second (cells x time steps / wall time; a step is
 one full time step, however many stages it has) of each scheme, best of
@@ -15,6 +17,21 @@ N = 250 * 2^(k-1), k = 1..6, against the finest run of the reference scheme
 (computed once, stored in the reference cache) and the observed orders
 log2(e_k / e_{k+1}).  The L1 norm of the reference density is its mass, 1, so
 the errors are also the relative errors of the paper's figure 2.
+
+``reference``: the wall time of the reference that ``sph1d converge blast`` and
+``sph1d paper`` compare with (lagrange2, HLLC, Woodward-Colella to t = 0.038),
+computed afresh at each number of cells after a small compiling run; works on
+older trees too (it only calls ``solve``), for a before/after table.
+
+``resolution``: the own error of that reference.  Each resolution is computed
+once through the comparison of ``sph1d converge blast`` (so it lands in, or
+comes from, the reference cache under the same key), then the L1(rho) distance
+d(N) = ||rho_N - rho_2N|| of successive resolutions, their observed order
+p = log2(d(N) / d(2N)), the distance to the finest run, and the Richardson
+estimate of the error against the converged solution, e(N) = d(N) / (1 - 2^-p)
+(the geometric sum of the distances still to come, with the last measured p).
+A reference is fine enough when e(N) is below a tenth of ``--sph-error`` (the
+SPH error it judges: L1(rho) of the paper study's finest run, N = 8000).
 """
 
 from __future__ import annotations
@@ -82,6 +99,47 @@ def table(reference_scheme: str, reference_cells: int) -> None:
         print(f"{'  order':18s} {'':9s} " + " ".join(f"{a:9.2f}" for a in orders))
 
 
+def reference_speed(cells: list[int]) -> None:
+    print("Woodward-Colella reference (lagrange2, HLLC, t = 0.038), computed afresh; after a 64-cell compiling run")
+    print(f"{'cells':>7s} {'steps':>7s} {'time/s':>8s} {'cell-updates/s':>15s}")
+    woodward_colella("lagrange2", 64, "hllc")
+    for n in cells:
+        start = time.perf_counter()
+        steps = woodward_colella("lagrange2", n, "hllc").steps
+        seconds = time.perf_counter() - start
+        print(f"{n:7d} {steps:7d} {seconds:8.2f} {n * steps / seconds:15.3e}", flush=True)
+
+
+def resolution(cells: list[int], sph_error: float, problem: str, nu: int | None) -> None:
+    from sph1d import load_config
+    from sph1d.engine.simulation import Simulation
+    from sph1d.verify.comparison import ReferenceComparison
+
+    config = load_config(problem, nu=nu)
+    simulation = Simulation(config)
+    bounds = (simulation.scheme.left, simulation.scheme.right)
+    solutions = []
+    print(f"the reference of `sph1d converge {problem}` ({config.name}, lagrange2, HLLC), t = {config.time.t_end:g}")
+    for n in sorted(cells):
+        start = time.perf_counter()
+        solution = ReferenceComparison(config, bounds, simulation.eos, n).solution([config.time.t_end])
+        print(f"  {n:6d} cells: {solution.steps} steps, {time.perf_counter() - start:.1f} s to compute or load", flush=True)
+        solutions.append((n, solution))
+    finest_n, finest = solutions[-1]
+    bar = 0.1 * sph_error
+    print(f"SPH error judged: {sph_error:.3g}; a tenth of it: {bar:.3g}")
+    print(f"{'cells':>7s} {'d(N)=|N-2N|':>12s} {'order p':>8s} {'|N-finest|':>11s} {'e(N) est.':>10s}  fine enough")
+    distances = [l1_distance(a, b) for (_, a), (_, b) in zip(solutions[:-1], solutions[1:])]
+    orders = [math.log2(a / b) for a, b in zip(distances[:-1], distances[1:])]
+    for k, (n, solution) in enumerate(solutions[:-1]):
+        p = orders[min(k, len(orders) - 1)] if orders else 1.0
+        estimate = distances[k] / (1.0 - 2.0 ** -p) if p > 0 else math.inf
+        order_text = f"{orders[k]:8.2f}" if k < len(orders) else f"{'-':>8s}"
+        print(f"{n:7d} {distances[k]:12.3e} {order_text} {l1_distance(solution, finest):11.3e} {estimate:10.3e}  "
+              f"{'yes' if estimate < bar else 'no'}")
+    print(f"{finest_n:7d} (finest)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -91,9 +149,21 @@ def main() -> None:
     p = sub.add_parser("table", help="Woodward-Colella L1 error table against a fine reference run")
     p.add_argument("--reference-scheme", default="lagrange2", choices=list(SCHEMES))
     p.add_argument("--reference-cells", type=int, default=32768)
+    p = sub.add_parser("reference", help="wall time of the Woodward-Colella reference, computed afresh")
+    p.add_argument("--cells", type=int, nargs="+", default=[16384, 32768])
+    p = sub.add_parser("resolution", help="own error of the Woodward-Colella reference at each resolution")
+    p.add_argument("--cells", type=int, nargs="+", default=[4096, 8192, 16384, 32768, 65536])
+    p.add_argument("--sph-error", type=float, default=3.1e-3,
+                   help="L1(rho) of the SPH run it judges (N = 8000 in the paper's study)")
+    p.add_argument("--problem", default="blast", help="a problem compared with the grid reference")
+    p.add_argument("--nu", type=int, default=None)
     args = parser.parse_args()
     if args.command == "speed":
         speed(args.cells, args.repeat)
+    elif args.command == "reference":
+        reference_speed(args.cells)
+    elif args.command == "resolution":
+        resolution(args.cells, args.sph_error, args.problem, args.nu)
     else:
         table(args.reference_scheme, args.reference_cells)
 

@@ -67,38 +67,22 @@ def _power(x, nu):
 
 @njit(cache=True, error_model="numpy")
 def lagrangian_rates(x, mass, u, en, nu, order, limiter, eos, solver, gamma, csq, left_velocity, right_velocity,
-                     geometric_width, area, rho, p, wl, wr, ustar, pstar, du_dt, de_dt):
+                     geometric_width, want_dt, area, rho, p, wl, wr, ustar, pstar, du_dt, de_dt):
     """Face states, face Riemann solutions and the rates of u and E; return (dt limit, bad index, code).
 
-    The time-step limit is min_j w_j / (sqrt(g P_max / rho_j) + max(0, u*_j - u*_{j+1}))
+    The time-step limit (inf unless ``want_dt``) is
+    min_j w_j / (sqrt(g P_max / rho_j) + max(0, u*_j - u*_{j+1}))
     with P_max the largest of the cell's and its faces' pressures (so that a
     shock's Lagrangian speed is bounded), g = gamma (ideal) or 1 (isothermal,
     where a shock runs at c sqrt(rho*/rho)), and w_j the Courant width of
     :mod:`sph1d.reference.grid_geometry` if ``geometric_width``, else x_{j+1} - x_j.
+    Each part is a loop without early exits (so that it vectorises); a bad cell
+    is looked for only when one of them saw one.
     """
     n = mass.size
-    for f in range(n + 1):
-        area[f] = _power(x[f], nu)
-    for j in range(n):
-        if not (x[j + 1] > x[j]):
-            return 0.0, j, TANGLED
-        r = mass[j] / shell(x[j], x[j + 1], nu)
-        if not (r > 0.0 and math.isfinite(r)):
-            return 0.0, j, BAD_DENSITY
-        if eos == IDEAL:
-            internal = en[j] - 0.5 * u[j] * u[j]
-            if internal < 0.0:
-                if internal >= -_ROUND_OFF * abs(en[j]):
-                    internal = 0.0
-                else:
-                    return 0.0, j, BAD_PRESSURE
-            pr = (gamma - 1.0) * r * internal
-        else:
-            pr = csq * r
-        if not (math.isfinite(pr) and math.isfinite(u[j])):
-            return 0.0, j, BAD_VALUE
-        rho[j] = r
-        p[j] = pr
+    if not _cell_states(x, mass, u, en, nu, eos, gamma, csq, area, rho, p):
+        bad, code = _first_bad_cell(x, mass, u, en, nu, eos, gamma, csq)
+        return 0.0, bad, code
     # face states: wr[:, j] just right of face j (cell j's left value), wl[:, j + 1] just left of face j + 1
     for j in range(n):
         r0 = rho[j]
@@ -148,19 +132,66 @@ def lagrangian_rates(x, mass, u, en, nu, order, limiter, eos, solver, gamma, csq
     pstar[0] = wall_pressure(eos, solver, gamma, csq, wr[0, 0], wr[1, 0], wr[2, 0], left_velocity, -1)
     ustar[n] = right_velocity
     pstar[n] = wall_pressure(eos, solver, gamma, csq, wl[0, n], wl[1, n], wl[2, n], right_velocity, 1)
-    g = gamma if eos == IDEAL else 1.0
-    dt_limit = math.inf
     for j in range(n):
         a_l = area[j]
         a_r = area[j + 1]
         du_dt[j] = -0.5 * (a_l + a_r) * (pstar[j + 1] - pstar[j]) / mass[j]
         de_dt[j] = -(a_r * pstar[j + 1] * ustar[j + 1] - a_l * pstar[j] * ustar[j]) / mass[j]
-        p_max = max(p[j], max(pstar[j], pstar[j + 1]))
-        speed = math.sqrt(g * p_max / rho[j]) + max(0.0, ustar[j] - ustar[j + 1])
-        if speed > 0.0:
+    dt_limit = math.inf
+    if want_dt:
+        g = gamma if eos == IDEAL else 1.0
+        for j in range(n):
+            p_max = max(p[j], max(pstar[j], pstar[j + 1]))
+            speed = math.sqrt(g * p_max / rho[j]) + max(0.0, ustar[j] - ustar[j + 1])
             width = courant_width(x[j], x[j + 1], nu) if geometric_width else x[j + 1] - x[j]
-            dt_limit = min(dt_limit, width / speed)
+            limit = width / speed if speed > 0.0 else math.inf
+            dt_limit = limit if limit < dt_limit else dt_limit
     return dt_limit, -1, 0
+
+
+@njit(cache=True, error_model="numpy")
+def _cell_states(x, mass, u, en, nu, eos, gamma, csq, area, rho, p):
+    """Face areas, and density and pressure of every cell; False if a cell is bad (tangled, not positive,
+    not finite: :func:`_first_bad_cell` says which)."""
+    n = mass.size
+    for f in range(n + 1):
+        area[f] = _power(x[f], nu)
+    good = True
+    for j in range(n):
+        r = mass[j] / shell(x[j], x[j + 1], nu)
+        if eos == IDEAL:
+            internal = en[j] - 0.5 * u[j] * u[j]
+            fine = not internal < -_ROUND_OFF * abs(en[j])
+            internal = 0.0 if internal < 0.0 else internal  # a negative one is round-off here
+            pr = (gamma - 1.0) * r * internal
+        else:
+            fine = True
+            pr = csq * r
+        rho[j] = r
+        p[j] = pr
+        good &= (x[j + 1] > x[j]) & (r > 0.0) & (r < math.inf) & fine & (abs(pr) < math.inf) & (abs(u[j]) < math.inf)
+    return good
+
+
+@njit(cache=True, error_model="numpy")
+def _first_bad_cell(x, mass, u, en, nu, eos, gamma, csq):
+    """(index, code) of the first bad cell, checked in the order tangled, density, pressure, values; (-1, 0) if none."""
+    for j in range(mass.size):
+        if not (x[j + 1] > x[j]):
+            return j, TANGLED
+        r = mass[j] / shell(x[j], x[j + 1], nu)
+        if not (r > 0.0 and math.isfinite(r)):
+            return j, BAD_DENSITY
+        if eos == IDEAL:
+            internal = en[j] - 0.5 * u[j] * u[j]
+            if internal < -_ROUND_OFF * abs(en[j]):
+                return j, BAD_PRESSURE
+            pr = (gamma - 1.0) * r * (0.0 if internal < 0.0 else internal)
+        else:
+            pr = csq * r
+        if not (math.isfinite(pr) and math.isfinite(u[j])):
+            return j, BAD_VALUE
+    return -1, 0
 
 
 @njit(cache=True, error_model="numpy")
@@ -212,7 +243,7 @@ class LagrangianGrid:
 
     def stable_dt(self, t: float) -> float:
         """Evaluate the rates at time t and return the Courant limit of the time step."""
-        return self._rates(t)
+        return self._rates(t, True)
 
     def advance(self, t: float, dt: float) -> None:
         """One time step from t to t + dt (the rates must be those of time t)."""
@@ -226,14 +257,14 @@ class LagrangianGrid:
         np.copyto(self.e0, self.en)
         self._update(dt, 0.0)
         self._place_pistons(t + dt)
-        self._rates(t + dt)
+        self._rates(t + dt, False)
         self._update(dt, 0.5)
         self._place_pistons(t + dt)
         self._check_order(t + dt)
 
     def fields(self, t: float) -> dict:
         """Standard fields at time t."""
-        self._rates(t)
+        self._rates(t, False)
         rho, p = self.rho.copy(), self.p.copy()
         if self.gas.eos == IDEAL:
             e = p / ((self.gamma - 1.0) * rho)
@@ -253,11 +284,12 @@ class LagrangianGrid:
         }
 
     # ----------------------------------------------------------------- helpers
-    def _rates(self, t: float) -> float:
+    def _rates(self, t: float, want_dt: bool) -> float:
         dt_limit, bad, code = lagrangian_rates(
             self.x, self.mass, self.u, self.en, self.nu, self.order, self.limiter, self.gas.eos, self.riemann,
             self.gamma, self.gas.sound_speed_squared(t), self.left.velocity_at(t), self.right.velocity_at(t),
-            self.scheme.time_stepping != "ssp-rk2", self.area, self.rho, self.p, self.wl, self.wr, self.ustar, self.pstar, self.du_dt, self.de_dt)
+            self.scheme.time_stepping != "ssp-rk2", want_dt, self.area, self.rho, self.p, self.wl, self.wr, self.ustar,
+            self.pstar, self.du_dt, self.de_dt)
         if bad >= 0:
             self._fail(code, bad, t)
         return dt_limit

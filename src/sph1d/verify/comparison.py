@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from sph1d.verify.analysis import l1_norm, smoothed
-from sph1d.config import Config, to_toml
+from sph1d.config import Config
 from sph1d.problems import get_problem
 from sph1d.state import ParticleState
 
@@ -92,16 +92,7 @@ class ReferenceComparison(Comparison):
         from sph1d.reference import Piston, Region
 
         c = self.config
-        regions = []
-        for region in c.initial.regions:
-            rho = region["density"]
-            if self.eos.uses_energy:
-                p = region.get("pressure")
-                if p is None:
-                    p = (c.eos.gamma - 1.0) * rho * region["specific_internal_energy"]
-                regions.append(Region(r_max=region["r_max"], density=rho, velocity=region.get("velocity", 0.0), pressure=p))
-            else:
-                regions.append(Region(r_max=region["r_max"], density=rho, velocity=region.get("velocity", 0.0)))
+        regions = [Region(*values) for values in self._regions()]
 
         def boundary(b):
             if b.name == "piston":
@@ -114,29 +105,82 @@ class ReferenceComparison(Comparison):
             initial=regions, left=boundary(self.left), right=boundary(self.right), t_start=c.time.t_start, **gas,
         )
 
-    def profiles(self, times, on_step=None) -> list[Profile]:
-        """The solution at ``times``, from the cache or computed (``on_step(t)`` after each grid step)."""
+    def key(self, times) -> dict:
+        """The cache key of the solution at ``times``: the physics it is a function of, and nothing else.
+
+        That is the problem's name and parameters (which may set a piston's path or the sound speed c(t)),
+        the geometry, the gas law (gamma of the ideal gas, c of the isothermal one), the initial regions
+        (the pressure of the ideal gas resolved from its energy), the two ends (a piston with its velocity
+        as configured), the start time, the output times (the last is the end), the grid scheme, its
+        Riemann solver and the number of cells.  Left out is what only the SPH run or the comparison
+        uses (``problem.compare``, ``description``, ``reference_cells``, ``particles``, ``sph``,
+        ``engine``, ``output``, the SPH time step), so that ``sph1d run``, ``converge`` and ``paper``
+        share one entry.  Numbers are written as floats (``1`` and ``1.0`` are one key).
+        """
+        c = self.config
+        ends = {}
+        for side, b in (("left", self.left), ("right", self.right)):
+            ends[side] = {"piston": getattr(c.boundaries, f"{side}_velocity")} if b.name == "piston" else b.name
+        gas = {"gamma": c.eos.gamma} if self.eos.name == "ideal" else {"sound_speed": c.eos.sound_speed}
+        return _floats({
+            "problem": c.problem.name, "params": c.problem.params, "nu": c.geometry.nu, "r_min": c.geometry.r_min,
+            "r_max": c.geometry.r_max, "gas": gas, "initial": self._regions(), "ends": ends, "t_start": c.time.t_start,
+            "times": [float(t) for t in times], "scheme": self.scheme, "riemann": self._riemann(), "cells": self.cells,
+        })
+
+    def _riemann(self) -> str | None:
+        """The Riemann solver of the ideal gas's reference (None: the scheme's default for the isothermal gas)."""
+        return REFERENCE_RIEMANN if self.eos.uses_energy else None
+
+    def _regions(self) -> list[tuple]:
+        """(r_max, density, velocity, pressure) of each initial region (pressure None for the isothermal gas)."""
+        c = self.config
+        out = []
+        for region in c.initial.regions:
+            rho = region["density"]
+            p = None
+            if self.eos.uses_energy:
+                p = region.get("pressure")
+                if p is None:
+                    p = (c.eos.gamma - 1.0) * rho * region["specific_internal_energy"]
+            out.append((region["r_max"], rho, region.get("velocity", 0.0), p))
+        return out
+
+    def solution(self, times, on_step=None):
+        """The :class:`~sph1d.reference.GridSolution` with snapshots at ``times``, from the cache or computed
+        (``on_step(t)`` after each grid step)."""
         from sph1d.reference import solve
         from sph1d.reference.cache import cached
 
         times = [float(t) for t in times]
-        c = self.config
-        physics = Config(problem=c.problem, geometry=c.geometry, eos=c.eos, initial=c.initial, boundaries=c.boundaries)
-        key = {"setup": to_toml(physics, comments=False), "scheme": self.scheme, "cells": self.cells, "times": times,
-               "riemann": REFERENCE_RIEMANN}
 
         def compute():
             log.info("computing the %s", self.label)
-            riemann = {"riemann": REFERENCE_RIEMANN} if self.eos.uses_energy else {}
-            return solve(self.scheme, t_end=max(times), output_times=times, on_step=on_step, **riemann,
+            return solve(self.scheme, t_end=max(times), output_times=times, on_step=on_step, riemann=self._riemann(),
                          **self._arguments())
 
-        solution = cached(key, compute)
+        return cached(self.key(times), compute)
+
+    def profiles(self, times, on_step=None) -> list[Profile]:
+        """The solution at ``times``, from the cache or computed (``on_step(t)`` after each grid step)."""
+        times = [float(t) for t in times]
+        solution = self.solution(times, on_step)
         out = []
         for snap in _snapshots(solution, times):
             out.append(Profile(snap.t, snap.position, snap.density, snap.velocity, snap.pressure,
                                snap.specific_internal_energy, edges=snap.edges))
         return out
+
+
+def _floats(value):
+    """``value`` with every number (not a bool) as a float and tuples as lists, for a canonical key."""
+    if isinstance(value, dict):
+        return {str(k): _floats(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_floats(v) for v in value]
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    return value
 
 
 def _snapshots(solution, times):

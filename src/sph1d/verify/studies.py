@@ -107,13 +107,14 @@ def warm_up(config: Config) -> None:
 
 def _reference(config: Config, against: str, finest: int):
     """The exact or high-resolution grid reference at the end time."""
-    from sph1d.engine.simulation import Simulation
+    from sph1d.model.initial import initial_state
+    from sph1d.model.setup import physical_setup
 
-    simulation = Simulation(config)
-    bounds = (simulation.scheme.left, simulation.scheme.right)
+    setup = physical_setup(config)
+    bounds = (setup.left, setup.right)
     probe = config.copy()
     probe.problem.compare = {"auto": "auto", "exact": "exact", "reference": "reference"}[against]
-    comparison = comparison_for(probe, simulation.initial, bounds, simulation.eos)
+    comparison = comparison_for(probe, initial_state(config, setup.eos), bounds, setup.eos)
     if comparison is None:
         raise ConfigError(f"problem {config.problem.name!r} has nothing to compare with ({against})")
     if isinstance(comparison, ExactComparison):
