@@ -76,8 +76,8 @@ def lagrangian_rates(x, mass, u, en, nu, order, limiter, eos, solver, gamma, csq
     shock's Lagrangian speed is bounded), g = gamma (ideal) or 1 (isothermal,
     where a shock runs at c sqrt(rho*/rho)), and w_j the Courant width of
     :mod:`sph1d.reference.grid_geometry` if ``geometric_width``, else x_{j+1} - x_j.
-    Each part is a loop without early exits (so that it vectorises); a bad cell
-    is looked for only when one of them saw one.
+    The cell states come from a loop without early exits; a bad cell is looked
+    for only when that loop saw one.
     """
     n = mass.size
     if not _cell_states(x, mass, u, en, nu, eos, gamma, csq, area, rho, p):
