@@ -19,11 +19,11 @@ from sph1d.sph.layout import (
     QE, QKL, QKR, QPL, QPR, QRHO, QS, QU, QV, QX, RATE_ROWS, XC, XH, XM, XMU, XR, XU,
 )
 from sph1d.sph.neighbours import neighbour_windows
-from sph1d.sph.variants import ENERGY, KERNEL, NU
 from sph1d.sph.physics import (
     classical_density_term, classical_terms, density_term, interact, load_pair, near_axis, pair_h, pair_terms,
     sound_signal,
 )
+from sph1d.sph.variants import ENERGY, KERNEL, NU
 
 COMPATIBLE = ENERGIES.code("compatible")
 

@@ -114,10 +114,10 @@ from numba import njit
 from sph1d.names import FORMULATIONS, VISCOSITIES
 from sph1d.sph.averaged import averaged_kernel
 from sph1d.sph.kernels import SIGMA, power, shape
-from sph1d.sph.variants import FORMULATION, KERNEL, NU
 from sph1d.sph.layout import (
     NEGATIVE_ENERGY, NOT_FINITE, NOT_POSITIVE, XA, XC, XE, XH, XM, XMU, XP, XR, XRHO, XRNU, XU, XW,
 )
+from sph1d.sph.variants import FORMULATION, KERNEL, NU
 
 PAPER = FORMULATIONS.code("paper")
 OMANG = FORMULATIONS.code("omang")

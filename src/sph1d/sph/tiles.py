@@ -29,11 +29,11 @@ from sph1d.sph.gather import COMPATIBLE, density_row, ghost_power, rates_row
 from sph1d.sph.kernels import CUBIC
 from sph1d.sph.layout import QE, QKL, QKR, QPL, QPR, QRHO, QU, QV, QX, XC, XH, XM, XMU, XR
 from sph1d.sph.averaged import shell_kernel
-from sph1d.sph.variants import ENERGY, FORMULATION, KERNEL, NU, VECTOR
 from sph1d.sph.physics import (
     OMANG, averaged_density_term, averaged_terms, classical_density_term, classical_terms, load_pair, near_axis,
     pair_h, sound_signal,
 )
+from sph1d.sph.variants import ENERGY, FORMULATION, KERNEL, NU, VECTOR
 
 TILE = 512  # real particles per tile of the loops (the unit of work of a thread)
 SPAN_OFFSETS = 16  # offsets whose spans a tile keeps from the density to the rates
