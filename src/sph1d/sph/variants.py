@@ -29,6 +29,7 @@ from numba import njit
 from numba.core.dispatcher import Dispatcher
 
 from sph1d.names import ENERGIES, FORMULATIONS, KERNELS
+from sph1d.sph.layout import Scheme
 
 #: the loop constants, in the order of a copy's name
 CONSTANTS = ("NU", "KERNEL", "FORMULATION", "ENERGY", "VECTOR")
@@ -56,8 +57,6 @@ def loop_constants(record) -> dict[str, int | bool]:
     code: a planar run has no formulation (every pair is classical), and
     every energy update but the compatible one is the standard one.
     """
-    from sph1d.sph.layout import Scheme
-
     P = Scheme(*record)
     return {
         "NU": int(P.nu),
