@@ -15,8 +15,11 @@ far from the axis, tends to W_1D'(r - r') / r^nu with W_1D' the projection of
 the Cartesian kernel onto a line.
 
 The sphere's integrand s W_3D(s) is a polynomial on each piece of the kernel,
-so a 4-point Gauss–Legendre rule per piece integrates it exactly (5 points
-for Wendland C4, whose integrand has degree 9).  The ring
+so the integral is its antiderivative's difference G(b) - G(a), written as
+(b - a) times the divided difference of G (:func:`_divided`): exact, with no
+cancellation for a thin shell (r' << r, b - a = 2 r'/h), and with G in a
+variable that vanishes where the integrand does (at the axis, at the kernel's
+edge), so that it keeps its relative accuracy there.  The ring
 integrand is smooth on each piece, in phi near the axis (12 points per piece)
 and in y = s sin(angle) elsewhere (8 points per piece, see
 :func:`ring_kernel`), to about 1e-8 of the kernel.  Derivatives come from
@@ -35,10 +38,8 @@ import math
 import numpy as np
 from numba import njit
 
-from sph1d.sph.kernels import BREAKPOINTS, SIGMA, WENDLAND_C4, dwd, power, shape, wd
+from sph1d.sph.kernels import BREAKPOINTS, CUBIC, QUINTIC, SIGMA, WENDLAND_C2, WENDLAND_C4, dwd, power, shape, wd
 
-_GL4_X, _GL4_W = np.polynomial.legendre.leggauss(4)
-_GL5_X, _GL5_W = np.polynomial.legendre.leggauss(5)
 _GL12_X, _GL12_W = np.polynomial.legendre.leggauss(12)
 _GL8_X, _GL8_W = np.polynomial.legendre.leggauss(8)
 _WIDEST = max(max(len(b) for b in BREAKPOINTS.values()), 1)  # a row of breakpoints per kernel, padded with 2
@@ -68,12 +69,73 @@ def _piece(kind, k):
     return q0, q1
 
 
+# The sphere's integrand g(q) = q f_3(q) on each part of [0, 2], as the antiderivative
+# G(v) = sum_k c[k] v^(k+1) of g in a variable v = v0 + v1 q that is >= 0 on the part: q (or x = q/2,
+# s = 3q/2) on the part that holds the axis q = 0, where g ~ q; the distance to the kernel's edge
+# (2 - q, 1 - q/2, 3 - 3q/2) on the outer parts, where g ~ v^n.  The Wendland kernels, one polynomial
+# on [0, 2], change variable at q = 4/5, where both forms cancel least.
+_CUBIC_IN = (0.0, 1.0 / 2.0, 0.0, -3.0 / 8.0, 3.0 / 20.0)  # v = q: g = q - 3q^3/2 + 3q^4/4
+_CUBIC_OUT = (0.0, 0.0, 0.0, 1.0 / 8.0, -1.0 / 20.0)  # v = 2 - q: g = v^3/2 - v^4/4
+# quintic, with s = 3q/2 and g = (2/3) s F(s): v = s; v = 2 - s; v = 3 - s
+_QUINTIC_IN = tuple(2.0 / 3.0 * c for c in (0.0, 33.0, 0.0, -15.0, 0.0, 5.0, -10.0 / 7.0))
+_QUINTIC_MID = tuple(2.0 / 3.0 * c for c in (2.0, 9.0 / 2.0, 5.0, 5.0 / 2.0, 0.0, -5.0 / 2.0, 5.0 / 7.0))
+_QUINTIC_OUT = tuple(2.0 / 3.0 * c for c in (0.0, 0.0, 0.0, 0.0, 0.0, 1.0 / 2.0, -1.0 / 7.0))
+# Wendland C2, g = 2x (1-x)^4 (4x + 1) with x = q/2: v = x; v = u = 1 - x, g = 10u^4 - 18u^5 + 8u^6
+_WC2_IN = (0.0, 1.0, 0.0, -5.0, 8.0, -5.0, 8.0 / 7.0)
+_WC2_OUT = (0.0, 0.0, 0.0, 0.0, 2.0, -3.0, 8.0 / 7.0)
+# Wendland C4, g = 2x (1-x)^6 (35x^2/3 + 6x + 1): v = x; v = u = 1 - x,
+# g = (2/3) u^6 (56 - 144u + 123u^2 - 35u^3)
+_WC4_IN = (0.0, 1.0, 0.0, -14.0 / 3.0, 0.0, 70.0 / 3.0, -128.0 / 3.0, 35.0, -128.0 / 9.0, 7.0 / 3.0)
+_WC4_OUT = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 16.0 / 3.0, -12.0, 82.0 / 9.0, -7.0 / 3.0)
+WENDLAND_SPLIT = 0.8  # q where the Wendland kernels' integral changes variable
+
+
 @njit(cache=True, error_model="numpy", inline="always")
-def _shell_rule(kind):
-    """The Gauss–Legendre rule exact for s W_3D(s) on a piece: 4 points (degree 7), 5 for Wendland C4."""
+def _divided(c, x, y):
+    """(G(x) - G(y)) / (x - y) for G(v) = sum_k c[k] v^(k+1), as sum_k c[k] sum_j x^j y^(k-j).
+
+    For x, y >= 0 no term cancels another of the same power, so a thin interval
+    (x close to y) loses nothing, unlike the difference G(x) - G(y).
+    """
+    rest = c[len(c) - 1]
+    total = rest
+    for k in range(len(c) - 2, -1, -1):
+        rest = c[k] + y * rest
+        total = rest + x * total
+    return total
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _part(c, mid, half, q0, q1, v0, v1):
+    """integral of g over [mid - half, mid + half] within [q0, q1], where G (coefficients c) is g's
+    antiderivative in v = v0 + v1 q; 0 if they do not overlap.
+
+    The width min(mid + half, q1) - max(mid - half, q0) is taken from the offsets to mid,
+    min(half, q1 - mid) - max(-half, q0 - mid), so that a thin shell's width 2 half is exact.
+    """
+    lo = min(max(mid - half, q0), q1)
+    hi = max(min(mid + half, q1), q0)
+    width = max(min(half, q1 - mid) - max(-half, q0 - mid), 0.0)
+    return width * _divided(c, v0 + v1 * lo, v0 + v1 * hi)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _shell_integral(kind, mid, half):
+    """integral of q f_3(q) dq over [mid - half, mid + half] (cut at q = 2), exact for each kernel's
+    polynomial pieces; nan for an unknown kind."""
+    if kind == CUBIC:
+        return _part(_CUBIC_IN, mid, half, 0.0, 1.0, 0.0, 1.0) + _part(_CUBIC_OUT, mid, half, 1.0, 2.0, 2.0, -1.0)
+    if kind == QUINTIC:
+        inner = _part(_QUINTIC_IN, mid, half, 0.0, 2.0 / 3.0, 0.0, 1.5)
+        middle = _part(_QUINTIC_MID, mid, half, 2.0 / 3.0, 4.0 / 3.0, 2.0, -1.5)
+        return inner + middle + _part(_QUINTIC_OUT, mid, half, 4.0 / 3.0, 2.0, 3.0, -1.5)
+    if kind == WENDLAND_C2:
+        return (_part(_WC2_IN, mid, half, 0.0, WENDLAND_SPLIT, 0.0, 0.5)
+                + _part(_WC2_OUT, mid, half, WENDLAND_SPLIT, 2.0, 1.0, -0.5))
     if kind == WENDLAND_C4:
-        return _GL5_X, _GL5_W
-    return _GL4_X, _GL4_W
+        return (_part(_WC4_IN, mid, half, 0.0, WENDLAND_SPLIT, 0.0, 0.5)
+                + _part(_WC4_OUT, mid, half, WENDLAND_SPLIT, 2.0, 1.0, -0.5))
+    return np.nan
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -97,21 +159,9 @@ def shell_kernel(kind, r, rp, h):
     f_far, df_far = shape(kind, 3, far / h)
     value_t = four_pi * (sigma3 * f_far / h3)  # 4 pi W_3D(far), 4 pi dW_3D/ds(far)
     slope_t = four_pi * (sigma3 * df_far / power(h, 4))
-    # the general case: integral over s of s W_3D(s) from |r - r'| to r + r' (or 2h)
-    a = d / h
-    b = min((r + rp) / h, 2.0)
-    total = 0.0
-    nodes, weights = _shell_rule(kind)
-    for piece in range(_NBREAKS[kind] + 1):
-        q0, q1 = _piece(kind, piece)
-        lo = max(a, q0)
-        hi = min(b, q1)
-        half = 0.5 * (hi - lo)
-        mid = 0.5 * (hi + lo)
-        for k in range(len(nodes)):
-            q = mid + half * nodes[k]
-            term = half * weights[k] * q * shape(kind, 3, q)[0]
-            total += term if hi > lo else 0.0
+    # the general case: integral over s of s W_3D(s) from |r - r'| to r + r' (or 2h), whose middle is
+    # max(r, r') and half-width min(r, r')
+    total = _shell_integral(kind, max(r, rp) / h, min(r, rp) / h)
     integral = sigma3 * total / h
     rr2 = 2.0 * r * rp
     value = integral / rr2
