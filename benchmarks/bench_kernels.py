@@ -1,0 +1,149 @@
+"""What the sphere's averaged kernel costs: per call, and per step of the Omang formulation in a sphere.
+
+    python benchmarks/bench_kernels.py [--sizes 4000 10000 20000] [--repeat 3] [--against COMMIT] [--scratch DIR]
+
+Two tables, each measurement in a fresh process (one thread, after a
+warm-up that compiles), the best of ``--repeat``:
+
+- the kernels alone: the shell's (``shell_kernel``, inlined) and the
+  ring's (``averaged_kernel``, a call), value and both derivatives, in a
+  compiled loop over pairs at |r - r'| < 2h, r < 6h; nanoseconds per pair;
+- a step: Noh's implosion and Sedov's blast in the sphere, the Omang
+  formulation (averaged-kernel pairs everywhere), fused global steps, one
+  thread, for the cubic spline (the vectorised tile loops) and Wendland C4
+  (the gather loops); steps per second and microseconds per step.
+
+With ``--against COMMIT`` every measurement also runs on that commit (its
+sources exported beside this tree), the two alternating so that both see
+the same machine; each row then gives this tree's speed over the other's.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from trees import ROOT, environment, export
+
+KERNEL = r"""
+import json, sys, time
+import numpy as np
+from numba import njit
+from sph1d.names import KERNELS
+from sph1d.sph.averaged import averaged_kernel, shell_kernel
+spec = json.loads(sys.argv[1])
+@njit(cache=False, error_model="numpy")
+def shell(kind, r, rp, h, out):
+    for i in range(r.size):
+        k, k_r, k_rp = shell_kernel(kind, r[i], rp[i], h)
+        out[i] = k + k_r + k_rp
+@njit(cache=False, error_model="numpy")
+def ring(kind, r, rp, h, out):
+    for i in range(r.size):
+        k, k_r, k_rp = averaged_kernel(1, kind, r[i], rp[i], h)
+        out[i] = k + k_r + k_rp
+loop = shell if spec["nu"] == 2 else ring
+rng = np.random.default_rng(1)
+n = 200000
+r = rng.uniform(0.0, 6.0, n)
+rp = np.abs(r + rng.uniform(-2.0, 2.0, n))
+out = np.empty(n)
+result = {}
+for name in KERNELS:
+    kind = KERNELS.code(name)
+    loop(kind, r[:10], rp[:10], 1.0, out)
+    best = float("inf")
+    for _ in range(10):
+        start = time.perf_counter()
+        loop(kind, r, rp, 1.0, out)
+        best = min(best, time.perf_counter() - start)
+    result[name] = 1e9 * best / n
+print(json.dumps(result))
+"""
+
+STEP = r"""
+import json, sys, time
+import sph1d
+spec = json.loads(sys.argv[1])
+overrides = ["problem.compare=none", "engine.threads=1", "engine.path=fused", "time.stepping=global",
+             "sph.formulation=omang", f"sph.kernel={spec['kernel']}"]
+config = sph1d.load_config(spec["problem"], nu=2, n=spec["n"], overrides=overrides)
+simulation = sph1d.Simulation(config)
+stepper = simulation.stepper
+state, rates = simulation.state, simulation.rates
+def advance(state, rates, count):
+    for _ in range(count):
+        dt = stepper.time_step(state, rates).dt
+        state, rates, *_ = stepper.step(state, rates, dt)
+    return state, rates
+state, rates = advance(state, rates, 2)  # warm-up (compiled functions loaded)
+wall = time.perf_counter()
+state, rates = advance(state, rates, spec["steps"])
+print(json.dumps({"us": 1e6 * (time.perf_counter() - wall) / spec["steps"]}))
+"""
+
+
+def measure(code: str, spec: dict, repeat: int, trees: dict) -> dict:
+    """label -> {field: its least value} over ``repeat`` runs on each tree (label -> environment), the trees
+    alternating."""
+    best = {}
+    for _ in range(repeat):
+        for label, env in trees.items():
+            out = subprocess.run([sys.executable, "-c", code, json.dumps(spec)], env=env, capture_output=True, text=True)
+            if out.returncode:
+                raise RuntimeError(f"measurement {spec} on {label} failed:\n{out.stderr}")
+            row = json.loads(out.stdout.strip().splitlines()[-1])
+            best[label] = {key: min(value, best.get(label, row)[key]) for key, value in row.items()}
+    return best
+
+
+def versus(rows: dict, label: str) -> str:
+    """'' for one tree; else the label and, on the other tree's row, how many times faster this tree is."""
+    if len(rows) == 1:
+        return ""
+    first = next(iter(rows))
+    return f"  {label}" + ("" if label == first else f" (this tree {rows[label] / rows[first]:.2f}x faster)")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sizes", type=int, nargs="+", default=[4000, 10000, 20000])
+    parser.add_argument("--steps", type=int, default=100)
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--against", help="also measure this commit, alternating with this tree")
+    parser.add_argument("--scratch", help="keep the other commit's sources and both numba caches in this directory "
+                                          "(default: a temporary one), so that a second run compiles nothing")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory(prefix="sph1d-bench-") as tmp:
+        scratch = Path(args.scratch or tmp)
+        trees = {"this tree": environment(ROOT, scratch, "this")}
+        if args.against:
+            other = scratch / "other"
+            trees[args.against] = environment(other if (other / "src").is_dir() else export(args.against, other),
+                                              scratch, "other")
+        print(f"{'average':<7} {'kernel':<12} {'ns/pair':>8}" + ("  tree" if len(trees) > 1 else ""))
+        for nu, average in ((2, "shell"), (1, "ring")):
+            rows = measure(KERNEL, {"nu": nu}, args.repeat, trees)
+            for kernel in next(iter(rows.values())):
+                times = {label: row[kernel] for label, row in rows.items()}
+                for label, ns in times.items():
+                    print(f"{average:<7} {kernel:<12} {ns:>8.1f}{versus(times, label)}", flush=True)
+        print()
+        print(f"{'problem':<7} {'kernel':<12} {'N':>6} {'steps':>5} {'steps/s':>8} {'us/step':>8}"
+              + ("  tree" if len(trees) > 1 else ""))
+        for problem in ("noh", "sedov"):
+            for kernel in ("cubic", "wendland_c4"):
+                for n in args.sizes:
+                    spec = {"problem": problem, "kernel": kernel, "n": n, "steps": args.steps}
+                    times = {label: row["us"] for label, row in measure(STEP, spec, args.repeat, trees).items()}
+                    for label, us in times.items():
+                        print(f"{problem:<7} {kernel:<12} {n:>6} {args.steps:>5} {1e6 / us:>8.1f} {us:>8.0f}"
+                              f"{versus(times, label)}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
