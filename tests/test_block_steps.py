@@ -43,9 +43,9 @@ def _l1_difference(a, b):
 @pytest.mark.parametrize("nu,overrides,bound", [
     (0, [], 3e-5),                                   # measured 8.5e-6
     (0, ["particles.spacing=equal-mass"], 7e-5),     # 3.42e-5
-    (1, [], 6e-5),                                   # 3.32e-5
+    pytest.param(1, [], 6e-5, marks=pytest.mark.slow),  # 3.32e-5 (slow: it compiles the cylinder's block steps)
     (2, [], 1.1e-4),                                 # 5.64e-5
-    (2, ["sph.formulation=paper"], 5e-5),            # 2.45e-5
+    pytest.param(2, ["sph.formulation=paper"], 5e-5, marks=pytest.mark.slow),  # 2.45e-5
 ])
 def test_block_steps_agree_with_the_global_step_on_sod(nu, overrides, bound):
     n = 400 if nu == 0 else 300
@@ -105,8 +105,8 @@ def _final(problem, nu, n, *overrides):
 @pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two threads")
 @pytest.mark.parametrize("problem,nu,n,overrides", [
     ("sedov", 2, 4000, ["time.t_end=0.01"]),                              # the shock's chunks and the hot centre
-    ("sedov", 2, 4000, ["time.t_end=0.01", "sph.formulation=paper"]),
-    ("sod", 1, 600, ["time.block_size=64"]),
+    pytest.param("sedov", 2, 4000, ["time.t_end=0.01", "sph.formulation=paper"], marks=pytest.mark.slow),
+    pytest.param("sod", 1, 600, ["time.block_size=64"], marks=pytest.mark.slow),
     ("blast", 0, 1000, ["time.t_end=0.01", "time.block_size=64"]),       # walls: ghost work summed in order
 ])
 def test_threaded_block_steps_give_the_serial_numbers_bit_for_bit(problem, nu, n, overrides):
