@@ -217,7 +217,7 @@ class SPHScheme:
             nx = X.shape[1]
             D = np.zeros((2, nx))
             D[1, first:first + state.n] = Q[QU]
-            self.compiled(compatible.ghost_shifts)(D, X, self.record, first, state.n, nx)
+            compatible.ghost_shifts(D, X, self.record, first, state.n, nx)
             compatible.gathers(C, D, Q, first, nx, 0, state.n)
             compatible.finish(Q, D, Q[QE], Q[QE], state.u, first, 0, state.n, 0.0, False, self.eos.uses_energy)
             _, _, rates.power_left, rates.power_right, rates.kick_left, rates.kick_right = (
