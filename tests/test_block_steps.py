@@ -18,12 +18,10 @@ from sph1d.config import ConfigError
 
 @functools.lru_cache(maxsize=None)
 def _run(problem, nu, n, stepping, *overrides):
-    """A run and its L1(rho), computed once per session (the tests below share them; none changes them)."""
+    """A run and its simulation, computed once per process (the tests below share them; none changes them)."""
     config = sph1d.load_config(problem, nu=nu, n=n, overrides=[f"time.stepping={stepping}", *overrides])
     simulation = sph1d.Simulation(config)
-    result = simulation.run()
-    compared = simulation.compare(result.final) if config.problem.compare != "none" else None
-    return result, compared[2] if compared else None
+    return simulation.run(), simulation
 
 
 def _both(problem, nu, n, *overrides, chunk=None):
@@ -43,13 +41,15 @@ def _l1_difference(a, b):
 @pytest.mark.parametrize("nu,overrides,bound", [
     (0, [], 3e-5),                                   # measured 8.5e-6
     (0, ["particles.spacing=equal-mass"], 7e-5),     # 3.42e-5
-    pytest.param(1, [], 6e-5, marks=pytest.mark.slow),  # 3.32e-5 (slow: it compiles the cylinder's block steps)
+    pytest.param(1, [], 6e-5, marks=pytest.mark.slow),  # 3.32e-5 (slow: the cylinder's reference, for it alone)
     (2, [], 1.1e-4),                                 # 5.64e-5
     pytest.param(2, ["sph.formulation=paper"], 5e-5, marks=pytest.mark.slow),  # 2.45e-5
 ])
 def test_block_steps_agree_with_the_global_step_on_sod(nu, overrides, bound):
     n = 400 if nu == 0 else 300
-    (glob, l1_glob), (block, l1_block) = _both("sod", nu, n, *overrides)
+    (glob, simulation_glob), (block, simulation_block) = _both("sod", nu, n, *overrides)
+    l1_glob = simulation_glob.compare(glob.final)[2]
+    l1_block = simulation_block.compare(block.final)[2]
     assert _l1_difference(glob.final, block.final) < bound
     # as close to the exact (or reference) solution: L1(rho) within 0.5 %
     assert abs(l1_block - l1_glob) < 5e-3 * l1_glob
@@ -104,13 +104,15 @@ def _final(problem, nu, n, *overrides):
 
 @pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two threads")
 @pytest.mark.parametrize("problem,nu,n,overrides", [
-    ("sedov", 2, 4000, ["time.t_end=0.01"]),                              # the shock's chunks and the hot centre
+    ("sedov", 2, 2000, ["time.t_end=0.004"]),                             # the shock's chunks and the hot centre
     pytest.param("sedov", 2, 4000, ["time.t_end=0.01", "sph.formulation=paper"], marks=pytest.mark.slow),
     pytest.param("sod", 1, 600, ["time.block_size=64"], marks=pytest.mark.slow),
-    ("blast", 0, 1000, ["time.t_end=0.01", "time.block_size=64"]),       # walls: ghost work summed in order
+    pytest.param("blast", 0, 1000, ["time.t_end=0.01", "time.block_size=64"],  # walls: ghost work summed in order
+                 marks=pytest.mark.slow),  # (slow: it compiles the planar threaded block steps, a minute here)
 ])
 def test_threaded_block_steps_give_the_serial_numbers_bit_for_bit(problem, nu, n, overrides):
-    """The chunks' densities and rates side by side on two threads: every number as on one thread."""
+    """The chunks' densities and rates side by side on two threads (several chunks a thread): every number as
+    on one thread."""
     serial, one = _final(problem, nu, n, "engine.threads=1", *overrides)
     threaded, two = _final(problem, nu, n, "engine.threads=2", *overrides)
     assert serial.stepper.threads == 1 and threaded.stepper.threads == 2

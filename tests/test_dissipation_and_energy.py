@@ -204,6 +204,7 @@ def _spheral_noh_measure(scheme, n=100):
     return np.sum(np.abs(final.rho - exact)[inside] * width[inside]) / np.sum(width[inside])
 
 
+@pytest.mark.slow  # (it compiles the loops of the sharp scheme's kernel, which no other default test needs)
 def test_the_sharp_scheme_beats_best_and_spherals_number_on_noh():
     sharp, best = _spheral_noh_measure("sharp"), _spheral_noh_measure("best")
     assert sharp < 2.69 < best

@@ -12,6 +12,10 @@ it:
 - block time steps on one level (a step shorter than every particle's
   limit, so that every chunk is active at every substep) against the global
   leapfrog with that step: bit for bit.
+
+The default run takes the cases of the default kernel (on block steps in a
+cylinder or sphere only with Omang's formulation); the rest run with
+``-m slow`` (see :func:`_by_default`).
 """
 
 from __future__ import annotations
@@ -56,24 +60,24 @@ def _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph, visc
     ]
 
 
-def _geometries():
-    """The (nu, formulation) pairs that are different schemes (for nu = 0 the formulations are one)."""
-    return [(0, names.FORMULATIONS.name(0))] + [(nu, f) for nu in (1, 2) for f in names.FORMULATIONS]
+DEFAULT_KERNEL = sph1d.default_config("custom").sph.kernel
 
 
-def _by_default(nu, kernel, formulation) -> bool:
-    """Whether a case runs by default: every case of the default kernel, and each other kernel in one geometry
-    (every other geometry in turn), so that the default run compiles a few variants of the loops (each kernel
-    and geometry is one: sph.variants), not one per pair; the whole product runs with -m slow."""
-    default = sph1d.default_config("custom").sph.kernel
-    others = [name for name in names.KERNELS if name != default]
-    geometries = _geometries()
-    return kernel == default or geometries[(2 * others.index(kernel)) % len(geometries)] == (nu, formulation)
+def _by_default(stepper, nu, kernel, formulation) -> bool:
+    """Whether a case runs on ``stepper`` by default (the rest with -m slow): the default kernel, and on block
+    steps in a cylinder or sphere only with the formulation of the default schemes (Omang's; every planar
+    pair is classical).  Each kernel, geometry and formulation is a variant of the loops to compile
+    (sph.variants), up to two minutes each here; the other kernels take the paths of the default one
+    through the loops but for the cubic spline's vectorised averaged pairs."""
+    if stepper is BlockStepper:
+        return kernel == DEFAULT_KERNEL and (nu == 0 or formulation == "omang")
+    return kernel == DEFAULT_KERNEL
 
 
 def _generate():
-    """Every accepted combination; EOS, XSPH, viscosity and conductivity rotate so that each of their values
-    is paired with each path."""
+    """Every accepted combination, as (nu, overrides, id, the steppers that can run it, the kernel, the
+    formulation); EOS, XSPH, viscosity and conductivity rotate so that each of their values is paired with
+    each path."""
     cases = []
     rotation = itertools.cycle(itertools.product(names.EOS, (0.0, 0.5), names.VISCOSITIES, (0.0, 1.0)))
     for nu, kernel, formulation, integrator, left, right in itertools.product(
@@ -83,29 +87,37 @@ def _generate():
         eos, xsph, viscosity, conductivity = next(rotation)
         overrides = _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph, viscosity, conductivity)
         try:
-            sph1d.load_config("custom", nu=nu, n=N, overrides=overrides)
+            config = sph1d.load_config("custom", nu=nu, n=N, overrides=overrides)
         except ConfigError:
             continue  # a combination the configuration refuses (e.g. a centre on the right)
-        marks = () if _by_default(nu, kernel, formulation) else pytest.mark.slow
-        cases.append(pytest.param(nu, overrides, marks=marks, id=f"nu{nu}-{kernel}-{formulation}-{integrator}-{left}-"
-                                                              f"{right}-{eos}-{viscosity}-c{conductivity}"))
+        steppers = {stepper for stepper in (FusedStepper, BlockStepper) if _runs_on(stepper, config)}
+        name = f"nu{nu}-{kernel}-{formulation}-{integrator}-{left}-{right}-{eos}-{viscosity}-c{conductivity}"
+        cases.append((nu, overrides, name, steppers, kernel, formulation))
     return cases
 
 
-CASES = _generate()
+def _params(stepper=None):
+    """The generated cases that ``stepper`` can run (all if None), marked slow where not run by default."""
+    params = []
+    for nu, overrides, name, steppers, kernel, formulation in _GENERATED:
+        if stepper is None or stepper in steppers:
+            default = _by_default(stepper or FusedStepper, nu, kernel, formulation)
+            params.append(pytest.param(nu, overrides, id=name, marks=() if default else pytest.mark.slow))
+    return params
 
 
-def _runs_on(stepper, case) -> bool:
-    """Whether ``stepper`` (a stepper class) can run a generated case."""
-    nu, overrides = case.values
-    config = sph1d.load_config("custom", nu=nu, n=N, overrides=overrides)
+def _runs_on(stepper, config) -> bool:
+    """Whether ``stepper`` (a stepper class) can run a configuration."""
     setup = physical_setup(config)
-    scheme = SPHScheme(nu, setup.eos, setup.left, setup.right, config.sph, integrator=config.time.integrator)
+    scheme = SPHScheme(config.geometry.nu, setup.eos, setup.left, setup.right, config.sph,
+                       integrator=config.time.integrator)
     return not stepper.unsupported(scheme, config.time.integrator)
 
 
-FUSED_CASES = [case for case in CASES if _runs_on(FusedStepper, case)]
-BLOCK_CASES = [case for case in CASES if _runs_on(BlockStepper, case)]
+_GENERATED = _generate()
+CASES = _params()
+FUSED_CASES = _params(FusedStepper)
+BLOCK_CASES = _params(BlockStepper)
 
 
 def test_the_cases_cover_every_registered_name():
@@ -126,7 +138,7 @@ def test_the_cases_cover_every_registered_name():
     assert FUSED_CASES and BLOCK_CASES
     default = [case for case in CASES if not case.marks]
     kernels = {item.split("=", 1)[1] for case in default for item in case.values[1] if item.startswith("sph.kernel=")}
-    assert kernels == set(names.KERNELS)  # every kernel also in the default run
+    assert kernels == {DEFAULT_KERNEL}  # the rest with -m slow
     assert {case.values[0] for case in default} == {0, 1, 2}
 
 
@@ -186,10 +198,11 @@ def test_block_steps_on_one_level_are_the_global_leapfrog(nu, overrides):
 @pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs two threads")
 @pytest.mark.parametrize("problem,nu,overrides", [
     ("blast", 0, []),
-    ("sod", 2, ["sph.formulation=paper"]),
-    ("sod", 1, []),
-    ("custom", 2, ["geometry.r_min=1.0", "geometry.r_max=2.0", "boundaries.left=wall", "boundaries.right=piston",
-                   "boundaries.right_velocity=-0.3", "initial.regions=[{r_max=2.0, density=1.0, pressure=1.0}]"]),
+    pytest.param("sod", 2, ["sph.formulation=paper"], marks=pytest.mark.slow),  # (each compiles a threaded
+    pytest.param("sod", 1, [], marks=pytest.mark.slow),                         # variant no other test needs)
+    pytest.param("custom", 2, ["geometry.r_min=1.0", "geometry.r_max=2.0", "boundaries.left=wall",
+                               "boundaries.right=piston", "boundaries.right_velocity=-0.3",
+                               "initial.regions=[{r_max=2.0, density=1.0, pressure=1.0}]"], marks=pytest.mark.slow),
 ])
 def test_threaded_step_equals_the_serial_one(problem, nu, overrides):
     """Tiles of 512 particles: 3000 particles are six tiles on two threads."""

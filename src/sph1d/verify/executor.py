@@ -269,7 +269,10 @@ class DaskExecutor(Executor):
             from sph1d.verify._dask_plugin import WarmUp
 
             self._plugin = WarmUp(self.warm)
-            self.client.register_plugin(self._plugin, name=f"sph1d-warm-up-{uuid.uuid4().hex[:8]}")
+            try:
+                self.client.register_plugin(self._plugin, name=f"sph1d-warm-up-{uuid.uuid4().hex[:8]}")
+            except OSError as err:  # a worker lost while it warmed up (distributed's CommClosedError)
+                log.warning("the warm-up of the Dask workers failed (%s); the runs compile what they need", err)
 
     def _outcomes(self, fn, items):
         from distributed import as_completed
