@@ -2,14 +2,14 @@
 
 Each variant of the compiled loops (:mod:`sph1d.sph.variants`: a geometry,
 kernel, formulation and energy update, serial or threaded, global or block
-steps) takes 20-100 s to compile on a 2 GHz core, and two test workers that
-reach one at the same time both compile it.  For a whole run on several
-workers, ``tests/conftest.py`` therefore has them compiled first, by as
-many processes as the session has workers, each taking the next family
-below when it is free (a family shares its pair terms, so it stays in one
-process), into the session's numba cache, which the workers then read.  A
-variant missing here is compiled by the first test that needs it: this
-list costs time when it is out of date, never correctness.
+steps) takes 20 s to 2 minutes to compile on a 2 GHz core, and two test
+workers that reach one at the same time both compile it.  For a whole run
+on several workers, ``tests/conftest.py`` therefore has them compiled
+first, by as many processes as the session has workers, each taking the
+next family below when it is free (a family shares its pair terms, so it
+stays in one process), into the session's numba cache, which the workers
+then read.  A variant missing here is compiled by the first test that
+needs it: this list costs time when it is out of date, never correctness.
 
     python tests/warm_loops.py PROCESSES
 """
