@@ -123,12 +123,39 @@ def test_a_run_that_goes_bad_replaces_the_earlier_set_and_says_failed(tmp_path, 
 # -- readers during a run -----------------------------------------------------------
 
 
-def test_a_reader_waits_for_a_snapshot_being_written(tmp_path):
+def test_plain_h5py_readers_always_find_the_run_file_whole(tmp_path):
+    outputs = "[" + ", ".join(f"{0.002 * k:g}" for k in range(1, 40)) + "]"
+    process = subprocess.Popen([*RUN, "sod", "-n", "400", "-q", "--no-plot", "-o", str(tmp_path), "--t-end", "0.08",
+                                "--set", f"time.outputs={outputs}", "--set", "problem.compare=none"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    reads, seen, failures = 0, [], []
+    while process.poll() is None or reads == 0:
+        path = tmp_path / ("sod.partial.h5" if (tmp_path / "sod.partial.h5").exists() else "sod.h5")
+        try:
+            with h5py.File(path, "r") as fh:  # HDF5's defaults: file locking on, no SWMR
+                counted = len(fh["snapshots"])
+                for key in fh["snapshots"]:
+                    assert fh["snapshots"][key]["density"].shape == (400,)
+        except FileNotFoundError:  # between two runs' names (the partial file moved into place)
+            continue
+        except (OSError, KeyError) as err:
+            failures.append(f"{path.name}: {err}")
+            continue
+        reads += 1
+        seen.append(counted)
+    assert process.returncode == 0, process.communicate()[1]
+    assert failures == []
+    assert reads >= 10 and seen == sorted(seen) and len(set(seen)) >= 5  # read while the snapshots came
+    assert len(read_run(tmp_path / "sod.h5").snapshots) == 41
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["sod.csv", "sod.h5"]  # no folder left
+
+
+def test_a_reader_waits_for_another_process_holding_the_file(tmp_path):
     config = sph1d.load_config("sod", n=20)
     writer = SnapshotWriter(tmp_path / "a.h5", config)
     state = sph1d.Simulation(config).state
     writer.write(state, 0)
-    holder = h5py.File(tmp_path / "a.h5", "a")  # as a run does while it writes a snapshot
+    holder = h5py.File(tmp_path / "a.h5", "a")  # a user's script, say
     threading.Timer(0.3, holder.close).start()
     run = read_run(tmp_path / "a.h5")
     assert run.status == "running" and len(run.snapshots) == 1
@@ -173,8 +200,8 @@ def test_a_signal_stops_the_run_after_a_step_and_keeps_its_state(tmp_path, numbe
 
 
 def test_a_full_disk_gives_a_message_and_keeps_the_earlier_snapshots(tmp_path):
-    def small_disk():  # files may not grow beyond 1.5 MB: room for one snapshot of 4000 particles with its
-        # restart data (512 kB, written only with room for twice that and the metadata), not two
+    def small_disk():  # files may not grow beyond 1.5 MB: a snapshot of 4000 particles with its restart data
+        # (512 kB) fits in one, but not two gathered into the run's file with room for their metadata
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
         resource.setrlimit(resource.RLIMIT_FSIZE, (1_500_000, 1_500_000))
 
@@ -187,6 +214,65 @@ def test_a_full_disk_gives_a_message_and_keeps_the_earlier_snapshots(tmp_path):
     assert run.status.startswith("failed: could not write snapshot 1") and len(run.snapshots) == 1
     assert run.snapshots[0].n == 4000
     assert sorted(p.name for p in tmp_path.iterdir()) == ["sod.h5"]
+
+
+def _tmpfs(path, size):
+    """Mount a file system of ``size`` at ``path`` (skip where this process may not)."""
+    path.mkdir()
+    mounted = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(path)], capture_output=True)
+    if mounted.returncode != 0:
+        pytest.skip(f"cannot mount a small file system here: {mounted.stderr.decode().strip()}")
+
+
+# a run in which the room check always passes: as if the disk filled between the check and the write
+OPTIMIST = [sys.executable, "-c", "import sys, sph1d.io as io; io._room = lambda d: (1 << 60, 1 << 60); "
+            "from sph1d.cli import main; sys.exit(main(sys.argv[1:]))", "run"]
+
+
+@pytest.mark.parametrize("size, fails", [("900k", "snapshot"), ("2500k", "gathering")])
+def test_a_disk_that_fills_after_the_check_loses_no_snapshot(tmp_path, size, fails):
+    disk = tmp_path / "disk"
+    _tmpfs(disk, size)
+    try:  # 4000 particles: a snapshot with its restart data is 512 kB; three snapshots (t = 0, 0.001, 0.002)
+        process = subprocess.run([*OPTIMIST, "sod", "-n", "4000", "-q", "--no-plot", "-o", str(disk), "--t-end",
+                                  "0.002", "--set", "time.outputs=[0.001]", "--set", "problem.compare=none"],
+                                 capture_output=True, text=True, timeout=600)
+        assert process.returncode == 4, process.stderr
+        assert "Traceback" not in process.stderr
+        assert "the snapshots could not be copied into the run's file (No space left on device)" in process.stderr
+        run = read_run(disk / "sod.h5")  # it links to the snapshots in its folder
+        folders = [p for p in disk.iterdir() if p.name.endswith(".snapshots")]
+        assert len(folders) == 1 and folders[0].name.startswith(".sod.partial-")
+        if fails == "snapshot":  # the second snapshot's file did not fit: the first is whole
+            assert "could not write snapshot 1 (t = 0.001)" in process.stderr
+            assert run.status.startswith("failed: could not write snapshot 1") and len(run.snapshots) == 1
+        else:  # all fit, but not a copy of them in the run's file: the run is complete all the same
+            assert run.status == "complete" and [s.t for s in run.snapshots] == [0.0, 0.001, 0.002]
+            assert sorted(p.name for p in disk.iterdir()) == sorted(["sod.h5", "sod.csv", folders[0].name])
+        assert run.snapshots[0].n == 4000 and np.all(run.snapshots[0].rho > 0)
+    finally:
+        subprocess.run(["umount", str(disk)], check=False)
+
+
+def test_a_killed_run_leaves_its_snapshots_readable_and_restartable(tmp_path):
+    outputs = "[" + ", ".join(f"{0.002 * k:g}" for k in range(1, 200)) + "]"
+    process = subprocess.Popen([*RUN, "sod", "-n", "400", "-q", "--no-plot", "-o", str(tmp_path), "--t-end", "20",
+                                "--set", f"time.outputs={outputs}", "--set", "problem.compare=none"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    _wait_for_snapshots(tmp_path / "sod.partial.h5", 3, process)
+    process.kill()
+    process.communicate(timeout=60)
+    run = read_run(tmp_path / "sod.h5")  # reads the partial file
+    assert run.status == "running" and len(run.snapshots) >= 3
+    kept = len(run.snapshots)
+    assert main(["run", "--restart", str(tmp_path / "sod.partial.h5"), "--t-end", f"{run.snapshots[-1].t + 0.004!r}",
+                 "-q", "--no-plot",
+                 "-o", str(tmp_path / "again")]) == 0
+    again = read_run(tmp_path / "again" / "sod.h5")
+    assert again.status == "complete" and again.snapshots[kept - 1].t == run.snapshots[-1].t
+    assert len(list(tmp_path.glob(".sod.partial-*.snapshots"))) == 1
+    assert main(["run", "sod", "-n", "100", "-q", "--no-plot", "-o", str(tmp_path), "--overwrite"]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["again", "sod.csv", "sod.h5"]  # the killed run's folder went
 
 
 def test_a_closed_pipe_ends_the_output_quietly():

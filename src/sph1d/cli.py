@@ -404,8 +404,8 @@ def _run_into(files, config, args, watch, started: float, restart=None) -> tuple
         progress.close()
         try:
             writer.close(f"failed: {err}")
-        except OutputError:
-            pass
+        except OutputError as also:
+            return EXIT_OUTPUT_FAILED, f"{err}; then {also}"
         return EXIT_OUTPUT_FAILED, f"{err}; the snapshots written before are kept"
     progress.close(result.steps)
     stepping = result.wall_time - (watch.seconds - compiled_before)  # the SPH steps, their compile left out
@@ -416,9 +416,15 @@ def _run_into(files, config, args, watch, started: float, restart=None) -> tuple
         files.partial[".csv"].unlink(missing_ok=True)  # never a truncated table
         writer.close(f"failed: could not write the CSV: {err.strerror or err}")
         return EXIT_OUTPUT_FAILED, f"could not write {files.final['.csv']}: {err.strerror or err}"
-    writer.close("complete")
+    try:
+        writer.close("complete")
+        kept = None
+    except OutputError as err:  # the snapshots are all there, in the folder beside the file
+        kept = err
     failed = _summary(simulation, result, config, files, draw=not args.no_plot, quiet=args.quiet,
                       clock=(started, setting_up, stepping, watch))
+    if kept is not None:
+        return EXIT_OUTPUT_FAILED, str(kept)
     if failed is not None:
         return EXIT_OUTPUT_FAILED, f"could not write {files.final['.png']}: {failed.strerror or failed}"
     return 0, ""

@@ -31,12 +31,16 @@ wall time, steps and warnings (:mod:`sph1d.provenance`); a table read from
 a file is stored inline in ``config`` and in ``/inputs``, so the stored
 configuration reruns, and restarts, without that file.
 
-The file is open only while a snapshot is written and closed in between, so
-another process can read it while the run goes on, with HDF5's default
-settings (:func:`read_run` waits out the moment of a write, and reads the
-partial file of a first run still going), and a run that stops early leaves every
-snapshot before it readable; ``status`` says ``running``, ``complete``,
-``interrupted: ...`` or ``failed: ...``.
+While a run goes on, its file is an index: ``/snapshots/<k>`` are HDF5
+external links to one file per snapshot in a hidden folder beside it
+(``.<stem>-<token>.snapshots/``, named by the attribute ``snapshot_folder``).
+Each snapshot's file, and each new index, is written under a temporary name
+and renamed into place, so another process can read the run's file at any
+moment with HDF5's default settings and always finds it whole (no lock to
+meet), and a write that fails leaves every snapshot before it readable.
+When the run ends, the snapshots are copied into the file itself and the
+folder removed (:class:`SnapshotWriter`).  ``status`` says ``running``,
+``complete``, ``interrupted: ...`` or ``failed: ...``.
 
 A run's files ``<name>.h5``, ``.csv`` and ``.png`` are written under
 partial names (``<name>.partial.h5``, ...) and moved into place together
@@ -51,8 +55,10 @@ import csv
 import errno
 import fcntl
 import json
+import logging
 import os
 import resource
+import secrets
 import shutil
 import time
 from dataclasses import dataclass, field
@@ -67,11 +73,15 @@ from sph1d.engine.restart import Checkpoint
 from sph1d.provenance import Provenance, embed_tables
 from sph1d.state import STANDARD_NAMES, ParticleState
 
+log = logging.getLogger(__name__)
+
 PARTICLE_COLUMNS = ("r", "rho", "u", "p", "e", "m", "h")
 PROFILE_COLUMNS = ("r", "rho", "u", "p", "e")
 PROFILE_FIELDS = ("position", "density", "velocity", "pressure", "specific_internal_energy")
 RUN_SUFFIXES = (".h5", ".csv", ".png")
-WRITER_WAIT = 60.0  # seconds a run waits for a reader that holds its file
+SNAPSHOT_FOLDER_SUFFIX = ".snapshots"  # a run's folder of snapshot files, while it writes them
+READER_PATIENCE = 30.0  # seconds a run that ends waits for readers of its file's earlier versions
+LINKED_FOLDER = "snapshot_folder"  # the attribute of a run's file that names that folder
 SNAPSHOT_OVERHEAD = 256 * 1024  # bytes of HDF5 metadata allowed for beyond a snapshot's data
 
 
@@ -107,7 +117,7 @@ class RunFiles:
             raise ConfigError(f"{', '.join(map(str, earlier))} exist (an earlier run); --overwrite replaces them "
                               "when this run ends, or choose another -o or output.name")
         for path in self.partial.values():
-            path.unlink(missing_ok=True)
+            remove_run_file(path)
 
     @property
     def h5(self) -> Path:
@@ -124,12 +134,15 @@ class RunFiles:
         placed = []
         try:
             if self.partial[".h5"].exists():
+                earlier = linked_folder(self.final[".h5"]) if self.final[".h5"].is_file() else None
                 for suffix in RUN_SUFFIXES:
                     if self.partial[suffix].exists():
                         os.replace(self.partial[suffix], self.final[suffix])
                         placed.append(self.final[suffix])
                     else:
                         self.final[suffix].unlink(missing_ok=True)
+                if earlier is not None:
+                    shutil.rmtree(earlier, ignore_errors=True)
         finally:
             self._unlock()
         return placed
@@ -182,9 +195,16 @@ def _exclusive_lock(path: Path, busy: str) -> int:
 class SnapshotWriter:
     """Write snapshots of one run to an HDF5 file as they come (a context manager).
 
-    The file is opened for each snapshot and closed after it, so that
-    readers can open it between snapshots and a failure leaves the
-    snapshots before it intact.
+    While the run goes on, each snapshot is a file of its own in a hidden
+    folder beside the run's file (``.<stem>-<token>.snapshots/000003.h5``),
+    written under a temporary name, renamed into place and never opened for
+    writing again; the run's file itself is rewritten whole for each
+    snapshot, under a temporary name renamed over it, as an index of HDF5
+    external links to them.  So a reader, with HDF5's default settings,
+    always opens a complete file and never meets a lock, and a write that
+    fails (a full disk) cannot damage a snapshot written before it.
+    :meth:`close` copies the snapshots into the run's file (again renamed
+    into place) and removes the folder.
 
     Parameters
     ----------
@@ -208,21 +228,18 @@ class SnapshotWriter:
         self.last_step = 0
         self.closed = False
         self.provenance = provenance if provenance is not None else Provenance()
-        stored, tables = embed_tables(config)
+        self._record = self.provenance.record
+        self._previous = continues[0].provenance if continues is not None else {}
+        stored, self._tables = embed_tables(config)
+        self._config = to_toml(stored, comments=False)
+        self._problem = config.problem.name
+        self._status = "running"
+        self._folder = self.path.parent / f".{self.path.stem}-{secrets.token_hex(4)}{SNAPSHOT_FOLDER_SUFFIX}"
+        self._bytes = 0  # bytes of the snapshots so far: what gathering them into the run's file will take
+        self._replaced: list[int] = []  # descriptors of the versions of the run's file replaced so far
         try:
-            with h5py.File(self.path, "w") as fh:
-                fh.attrs["code_version"] = __version__
-                fh.attrs["problem"] = config.problem.name
-                fh.attrs["config"] = to_toml(stored, comments=False)
-                fh.attrs["status"] = "running"
-                _write_record(fh.create_group("provenance"), self.provenance.record)
-                if continues is not None and continues[0].provenance:
-                    _write_record(fh["provenance"].create_group("previous"), continues[0].provenance)
-                inputs = fh.create_group("inputs")
-                for name, table in tables.items():
-                    data = inputs.create_dataset(name, data=np.array(table["table"], dtype=float))
-                    data.attrs["source"], data.attrs["sha256"] = table["source"], table["sha256"]
-                fh.create_group("snapshots")
+            self._folder.mkdir()
+            self._write_index(linked=True)
         except OSError as err:
             raise OutputError(f"could not create {self.path}: {err.strerror or err}") from None
         if continues is not None:
@@ -234,44 +251,123 @@ class SnapshotWriter:
         """Append one snapshot (and what a restart from it needs); it is on disk when this returns
         (OutputError if it cannot be).
 
-        The room for it is checked first: HDF5 does not recover from a write
-        that fails for want of space (the file, and the process, may not survive it).
+        The room is checked first, for the snapshot's own file and for the
+        run's file that :meth:`close` gathers them into: a run stops with a
+        message before a snapshot that could not be kept, not at its end.
         """
         arrays = [*state.as_dict().values(), *(checkpoint.arrays.values() if checkpoint is not None else ())]
-        need = 2 * sum(np.asarray(v).nbytes for v in arrays) + SNAPSHOT_OVERHEAD
-        room = _room(self.path)
+        part = sum(np.asarray(v).nbytes for v in arrays) + SNAPSHOT_OVERHEAD
+        whole = self._bytes + part + SNAPSHOT_OVERHEAD  # the gathered file, this snapshot included
+        free, largest = _room(self.path.parent)
+        need, room = part + whole, min(free, largest + part)  # room < need: no room on disk, or for one file
         if room < need:
             raise OutputError(f"could not write snapshot {self.count} (t = {state.t:.6g}) to "
                               f"{self.path}: no room (about {need / 1e6:.2g} MB needed, {room / 1e6:.2g} MB left)")
+        k = self.count
         try:
-            with _open_h5(self.path, "a", WRITER_WAIT) as fh:
-                group = fh["snapshots"].create_group(f"{self.count:06d}")
-                group.attrs["t"] = state.t
-                group.attrs["step"] = step
-                for name, values in state.as_dict().items():
-                    group.create_dataset(name, data=values)
-                if checkpoint is not None:
-                    _write_checkpoint(group.create_group("restart"), checkpoint)
+            _write_anew(self._part(k), lambda fh: _write_snapshot(fh, state, step, checkpoint))
+            self.count = k + 1
+            self._write_index(linked=True)
         except OSError as err:
-            raise OutputError(f"could not write snapshot {self.count} (t = {state.t:.6g}) to {self.path}: "
+            self.count = k
+            raise OutputError(f"could not write snapshot {k} (t = {state.t:.6g}) to {self.path}: "
                               f"{err.strerror or err}") from None
-        self.count += 1
+        self._bytes += part
         self.last_t = state.t
         self.last_step = step
 
     def close(self, status: str = "complete", steps: int | None = None) -> None:
-        """Record the final status and the provenance's end (once); ``steps`` default: the last snapshot's."""
-        if not self.closed:
-            self.closed = True
-            record = self.provenance.finish(self.last_step if steps is None else steps)
-            if _room(self.path) < SNAPSHOT_OVERHEAD:
-                raise OutputError(f"could not record the status of {self.path}: no room left")
-            try:
-                with _open_h5(self.path, "a", WRITER_WAIT) as fh:
-                    fh.attrs["status"] = status
-                    _write_record(fh["provenance"], record)
-            except OSError as err:
-                raise OutputError(f"could not record the status of {self.path}: {err.strerror or err}") from None
+        """Record the final status and the provenance's end, then gather the snapshots into the run's file
+        (once); ``steps`` default: the last snapshot's.
+
+        If gathering fails (the disk filled since the last snapshot), the
+        file stays an index of its folder's snapshots, complete and readable
+        as it is, and OutputError says so.
+        """
+        if self.closed:
+            return
+        self.closed = True
+        self._record = self.provenance.finish(self.last_step if steps is None else steps)
+        self._status = status
+        try:
+            self._write_index(linked=True)
+        except OSError as err:
+            raise OutputError(f"could not record the status of {self.path}: {err.strerror or err}") from None
+        try:
+            self._write_index(linked=False)
+        except OSError as err:
+            raise OutputError(f"the snapshots could not be copied into the run's file ({err.strerror or err}); "
+                              f"it links to them in {self._folder}, which must stay beside it") from None
+        self._wait_for_readers()
+        shutil.rmtree(self._folder, ignore_errors=True)
+
+    def _write_index(self, linked: bool) -> None:
+        """Write the run's file anew (:meth:`_fill`), keeping a descriptor of the version it replaces:
+        a reader may still hold that one open, and follow its links to the snapshots' files."""
+        self._replaced = [fd for fd in self._replaced if not _release_if_unread(fd)]  # replaced by earlier calls
+        try:
+            held = os.open(self.path, os.O_RDONLY)
+        except FileNotFoundError:
+            held = None
+        try:
+            size = None if linked else self._gathered_size()
+            _write_anew(self.path, lambda fh: self._fill(fh, linked), reserve=size)
+        except BaseException:
+            if held is not None:
+                os.close(held)
+            raise
+        if held is not None:
+            self._replaced.append(held)
+
+    def _wait_for_readers(self) -> None:
+        """Wait (up to READER_PATIENCE seconds) until no reader holds a replaced version of the run's file
+        open: each holds HDF5's shared lock on it while open (HDF5's default)."""
+        deadline = time.monotonic() + READER_PATIENCE
+        while True:
+            self._replaced = [fd for fd in self._replaced if not _release_if_unread(fd)]
+            if not self._replaced or time.monotonic() > deadline:
+                break
+            time.sleep(0.05)
+        if self._replaced:
+            log.warning("a reader still holds an earlier version of %s open after %g s; its links to the "
+                        "snapshots' files end now", self.path, READER_PATIENCE)
+        for fd in self._replaced:
+            os.close(fd)
+        self._replaced = []
+
+    def _part(self, k: int) -> Path:
+        return self._folder / f"{k:06d}.h5"
+
+    def _gathered_size(self) -> int:
+        """Bytes ample for the run's file with its snapshots copied in: the index and the snapshots' files,
+        and a margin for the metadata the copies add."""
+        files = [self.path, *(self._part(k) for k in range(self.count))]
+        size = sum(path.stat().st_size for path in files)
+        return size + size // 8 + SNAPSHOT_OVERHEAD
+
+    def _fill(self, fh: h5py.File, linked: bool) -> None:
+        """The run's file: its attributes, provenance and inputs, and its snapshots, as external links to
+        their files (``linked``) or copied from them."""
+        fh.attrs["code_version"] = __version__
+        fh.attrs["problem"] = self._problem
+        fh.attrs["config"] = self._config
+        fh.attrs["status"] = self._status
+        if linked:
+            fh.attrs[LINKED_FOLDER] = self._folder.name
+        _write_record(fh.create_group("provenance"), self._record)
+        if self._previous:
+            _write_record(fh["provenance"].create_group("previous"), self._previous)
+        inputs = fh.create_group("inputs")
+        for name, table in self._tables.items():
+            data = inputs.create_dataset(name, data=np.array(table["table"], dtype=float))
+            data.attrs["source"], data.attrs["sha256"] = table["source"], table["sha256"]
+        snapshots = fh.create_group("snapshots")
+        for k in range(self.count):
+            if linked:
+                snapshots[f"{k:06d}"] = h5py.ExternalLink(f"{self._folder.name}/{self._part(k).name}", "/")
+            else:
+                with h5py.File(self._part(k), "r") as part:
+                    snapshots.copy(part["/"], f"{k:06d}")
 
     def __enter__(self):
         return self
@@ -279,6 +375,91 @@ class SnapshotWriter:
     def __exit__(self, kind, error, trace):
         self.close("complete" if error is None else f"failed: {error}")
         return False
+
+
+def _write_snapshot(fh: h5py.File, state: ParticleState, step: int, checkpoint: Checkpoint | None) -> None:
+    fh.attrs["t"] = state.t
+    fh.attrs["step"] = step
+    for name, values in state.as_dict().items():
+        fh.create_dataset(name, data=values)
+    if checkpoint is not None:
+        _write_checkpoint(fh.create_group("restart"), checkpoint)
+
+
+def _release_if_unread(fd: int) -> bool:
+    """Close ``fd`` (a replaced version of a run's file) if no reader holds it open: True if closed."""
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError as err:
+        if err.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
+            return False
+    os.close(fd)
+    return True
+
+
+def _write_anew(path: Path, fill, reserve: int | None = None) -> None:
+    """Write an HDF5 file by ``fill(file)`` under a temporary name, then rename it to ``path``: whoever opens
+    ``path`` finds the old file or the new one, whole (OSError, and ``path`` untouched, if it fails).
+    ``reserve``: bytes to reserve on the disk and fill in place (:func:`_write_reserved`); else the file is
+    built in memory (:func:`_write_h5`)."""
+    temporary = path.with_name(f".{path.name}.tmp")
+    try:
+        if reserve is None:
+            _write_h5(temporary, fill)
+        else:
+            _write_reserved(temporary, fill, reserve)
+        os.replace(temporary, path)
+    except BaseException:
+        temporary.unlink(missing_ok=True)
+        raise
+
+
+def _write_h5(path: Path, fill) -> None:
+    """An HDF5 file filled by ``fill(file)``, built in memory (HDF5's core driver) and then written out
+    by Python: HDF5 itself never writes to the disk, so a full disk is an OSError of that write, where
+    a failed write of HDF5's own can crash the process (HDF5 2.0: a segmentation fault as it closes)."""
+    with h5py.File(path.name, "w", driver="core", backing_store=False) as fh:
+        fill(fh)
+        fh.flush()
+        image = fh.id.get_file_image()
+    with open(path, "wb") as out:
+        out.write(image)
+
+
+def _write_reserved(path: Path, fill, size: int) -> None:
+    """An HDF5 file filled by ``fill(file)`` in place on the disk, in ``size`` bytes reserved for it first
+    (posix_fallocate, where the system has it): a full disk fails the reservation, cleanly, before HDF5
+    writes anything, and HDF5's writes fall within it (it trims what is left over as it closes)."""
+    _write_h5(path, lambda fh: None)
+    if hasattr(os, "posix_fallocate"):
+        with open(path, "r+b") as out:
+            os.posix_fallocate(out.fileno(), 0, size)
+    with h5py.File(path, "r+") as fh:
+        fill(fh)
+
+
+def linked_folder(path: Path) -> Path | None:
+    """The folder of snapshots that the run's file ``path`` links to (a run still going, killed, or whose
+    snapshots could not be gathered into it); None for a file that holds its snapshots, or no run's file."""
+    try:
+        with h5py.File(path, "r") as fh:
+            name = fh.attrs.get(LINKED_FOLDER)
+    except OSError:
+        return None
+    if isinstance(name, bytes):
+        name = name.decode(errors="replace")
+    if not isinstance(name, str) or not name.startswith(".") or not name.endswith(SNAPSHOT_FOLDER_SUFFIX) \
+            or "/" in name or os.sep in name:
+        return None
+    return path.parent / name
+
+
+def remove_run_file(path: Path) -> None:
+    """Remove a run's file and the folder of snapshots it links to, if any."""
+    folder = linked_folder(path) if path.is_file() else None
+    path.unlink(missing_ok=True)
+    if folder is not None:
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 @dataclass
@@ -298,29 +479,47 @@ class RunFile:
 
 
 def read_run(path: str | Path, wait: float = 5.0) -> RunFile:
-    """Read every snapshot and the resolved configuration of a run file (also of a run still writing it:
-    up to ``wait`` seconds are spent waiting for a snapshot being written).
+    """Read every snapshot and the resolved configuration of a run file (also of a run still writing it).
 
     If ``<name>.h5`` does not exist but ``<name>.partial.h5`` does (a first run still going, or killed),
-    that is read; its status says ``running``.
+    that is read; its status says ``running``.  A file that another process holds open for writing
+    is waited for, up to ``wait`` seconds; a file replaced while it was read (a run that wrote its
+    next snapshot, or ended) is read again.
     """
     path = Path(path)
-    partial = path.with_name(f"{path.stem}.partial{path.suffix}")
-    if not path.exists() and partial.exists():
-        path = partial
-    with _open_h5(path, "r", wait) as fh:
-        config = from_toml_text(fh.attrs["config"], source=str(path))
-        snapshots, steps, checkpoints = [], [], []
-        for key in sorted(fh["snapshots"]):
-            group = fh["snapshots"][key]
-            arrays = {short: np.array(group[long]) for short, long in STANDARD_NAMES.items()}
-            snapshots.append(ParticleState(t=float(group.attrs["t"]), **arrays))
-            steps.append(int(group.attrs["step"]))
-            checkpoints.append(_read_checkpoint(group["restart"]) if "restart" in group else None)
-        provenance = _read_record(fh["provenance"]) if "provenance" in fh else {}
-        inputs = {name: np.array(data) for name, data in fh["inputs"].items()} if "inputs" in fh else {}
-        return RunFile(config, snapshots, str(fh.attrs["code_version"]), str(fh.attrs["status"]), steps, checkpoints,
-                       provenance, inputs)
+    for attempt in (1, 2, 3):
+        partial = path.with_name(f"{path.stem}.partial{path.suffix}")
+        chosen = partial if not path.exists() and partial.exists() else path
+        before = _identity(chosen)
+        try:
+            with _open_h5(chosen, "r", wait) as fh:
+                return _read_open_run(fh, chosen)
+        except (OSError, KeyError):
+            if attempt == 3 or _identity(chosen) == before:
+                raise
+
+
+def _identity(path: Path) -> tuple[int, int] | None:
+    try:
+        status = path.stat()
+    except OSError:
+        return None
+    return status.st_ino, status.st_mtime_ns
+
+
+def _read_open_run(fh: h5py.File, path: Path) -> RunFile:
+    config = from_toml_text(fh.attrs["config"], source=str(path))
+    snapshots, steps, checkpoints = [], [], []
+    for key in sorted(fh["snapshots"]):
+        group = fh["snapshots"][key]
+        arrays = {short: np.array(group[long]) for short, long in STANDARD_NAMES.items()}
+        snapshots.append(ParticleState(t=float(group.attrs["t"]), **arrays))
+        steps.append(int(group.attrs["step"]))
+        checkpoints.append(_read_checkpoint(group["restart"]) if "restart" in group else None)
+    provenance = _read_record(fh["provenance"]) if "provenance" in fh else {}
+    inputs = {name: np.array(data) for name, data in fh["inputs"].items()} if "inputs" in fh else {}
+    return RunFile(config, snapshots, str(fh.attrs["code_version"]), str(fh.attrs["status"]), steps, checkpoints,
+                   provenance, inputs)
 
 
 def _write_checkpoint(group: h5py.Group, checkpoint: Checkpoint) -> None:
@@ -367,14 +566,12 @@ def _read_record(group: h5py.Group) -> dict:
     return record
 
 
-def _room(path: Path) -> int:
-    """Bytes that ``path`` may still grow by: the free space of its file system, and the process's
-    file-size limit (RLIMIT_FSIZE) beyond its present size."""
-    room = shutil.disk_usage(path.parent).free
+def _room(directory: Path) -> tuple[int, int]:
+    """(bytes free on the file system of ``directory``, the largest file this process may write there:
+    its file-size limit, RLIMIT_FSIZE)."""
+    free = shutil.disk_usage(directory).free
     limit = resource.getrlimit(resource.RLIMIT_FSIZE)[0]
-    if limit != resource.RLIM_INFINITY:
-        room = min(room, limit - (path.stat().st_size if path.exists() else 0))
-    return room
+    return free, (free if limit == resource.RLIM_INFINITY else limit)
 
 
 def _open_h5(path: Path, mode: str, wait: float) -> h5py.File:
