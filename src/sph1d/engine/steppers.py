@@ -45,7 +45,7 @@ import numpy as np
 from sph1d import names
 from sph1d.config import ConfigError
 from sph1d.engine.scheme import Rates, SPHScheme, StepLimit, limit_from
-from sph1d.engine.threads import automatic_threads
+from sph1d.engine.threads import ThreadChoice
 from sph1d.sph import fused, substeps
 from sph1d.sph.layout import (
     ACTIVE, COLLAPSE, COLLAPSED_AT, FINEST, FINEST_LEVEL, GHOSTS_LEFT, GHOSTS_RIGHT, GROW, LAST_RING, LAST_TICK,
@@ -230,15 +230,17 @@ class FusedStepper(GlobalStepper):
 
     name = "fused"
 
-    def __init__(self, scheme: SPHScheme, n: int, threads: int = 1, vector: bool = True):
+    def __init__(self, scheme: SPHScheme, n: int, threads: int | ThreadChoice = 1, vector: bool = True):
         why = self.unsupported(scheme, names.INTEGRATORS.name(scheme.record.integrator))
         if why:
             raise ValueError(f"the fused step does not support {why}")
         self.scheme = scheme
-        self.threads = int(threads)
+        self.choice = threads if isinstance(threads, ThreadChoice) else ThreadChoice(threads)
         self.record = tuple(scheme.record._replace(vector=bool(vector)))
         self._leapfrog = scheme.record.integrator == fused.LEAPFROG
-        self._function = fused.fused_step(loop_constants(self.record), self.threads > 1)
+        constants = loop_constants(self.record)
+        self._functions = _CompiledOnDemand(lambda parallel: fused.fused_step(constants, parallel))
+        self._functions[self.threads > 1]  # compiled now, not in the first step
         self._S = [np.zeros((len(STATE_ROWS), n)), np.zeros((len(STATE_ROWS), n))]
         self._rows = [tuple(S) for S in self._S]  # fixed row views: a state's arrays are these
         self._Q = [np.zeros((len(RATE_ROWS), n)), np.zeros((len(RATE_ROWS), n))]
@@ -246,6 +248,11 @@ class FusedStepper(GlobalStepper):
         self._compatible = scheme.record.energy == names.ENERGIES.code("compatible")
         self._work = fused.fused_work(n, 64, 8 if self._compatible else -1)
         self._limit = None
+
+    @property
+    def threads(self) -> int:
+        """The threads of the next step (:class:`sph1d.engine.threads.ThreadChoice`)."""
+        return self.choice.threads
 
     @staticmethod
     def unsupported(scheme: SPHScheme, integrator_name: str) -> str:
@@ -302,11 +309,13 @@ class FusedStepper(GlobalStepper):
         t = state.t + dt
         ends = tuple(scheme.ends(t))
         params = scheme.eos_params(t)
-        if self.threads > 1:
-            numba.set_num_threads(self.threads)
+        threads = self.choice.now()
+        if threads > 1:
+            numba.set_num_threads(threads)
+        function = self._functions[threads > 1]
         while True:
-            status = self._function(self._S[cur], self._Q[cur], self._S[new], self._Q[new], tuple(self._work),
-                                    self.record, ends, params, dt)
+            status = function(self._S[cur], self._Q[cur], self._S[new], self._Q[new], tuple(self._work),
+                              self.record, ends, params, dt)
             if status != GROW:
                 break
             report = self._work.report
@@ -342,7 +351,7 @@ class BlockStepper:
 
     name = "block"
 
-    def __init__(self, scheme: SPHScheme, n: int, threads: int = 1, vector: bool = True):
+    def __init__(self, scheme: SPHScheme, n: int, threads: int | ThreadChoice = 1, vector: bool = True):
         why = self.unsupported(scheme, names.INTEGRATORS.name(scheme.record.integrator))
         if why:
             raise ValueError(f"block time steps do not support {why}")
@@ -352,11 +361,18 @@ class BlockStepper:
         self.n = n
         self.record = tuple(scheme.record._replace(vector=bool(vector)))
         self.chunk = scheme.record.chunk
-        self.threads = int(threads)
+        self.choice = threads if isinstance(threads, ThreadChoice) else ThreadChoice(threads)
+        constants = loop_constants(self.record)
         # with threads, the chunks' densities and rates side by side
-        self._substep, self._run = substeps.block_steps(loop_constants(self.record), self.threads > 1)
+        self._functions = _CompiledOnDemand(lambda parallel: substeps.block_steps(constants, parallel))
+        self._substep, self._run = self._functions[self.threads > 1]  # compiled now, not in the first step
         self.work = substeps.block_work(n, self.chunk, 64)
         self.ring = 1
+
+    @property
+    def threads(self) -> int:
+        """The threads of the next step (:class:`sph1d.engine.threads.ThreadChoice`)."""
+        return self.choice.threads
 
     @staticmethod
     def unsupported(scheme: SPHScheme, integrator_name: str) -> str:
@@ -436,8 +452,6 @@ class BlockStepper:
         if finest > substeps.LEVELS:
             c = int(np.argmax(self.work.levels))
             raise StepCollapse(t0, c * self.chunk, self._state(t0).copy())
-        if self.threads > 1:
-            numba.set_num_threads(self.threads)
         left, right, eos = scheme.left, scheme.right, scheme.eos
         if left.moving or right.moving or eos.name == "isothermal":  # boundaries or EOS depend on time
             done = self._advance_substeps(t0, t1, dtick, delta, dt_floor, finest, on_step)
@@ -445,6 +459,13 @@ class BlockStepper:
             done = self._advance_in_batches(t0, t1, dtick, delta, dt_floor, finest, on_step)
         self.t = t1
         return done
+
+    def _take_threads(self) -> None:
+        """The thread count of the next compiled call (:meth:`ThreadChoice.now`), and the functions for it."""
+        threads = self.choice.now()
+        if threads > 1:
+            numba.set_num_threads(threads)
+        self._substep, self._run = self._functions[threads > 1]
 
     def _advance_substeps(self, t0, t1, dtick, delta, dt_floor, finest, on_step) -> Advance:
         """One compiled call per substep, with the ends and the EOS at the substep's time."""
@@ -457,6 +478,7 @@ class BlockStepper:
         while True:
             t = t1 if tau == end else t0 + tau * dtick
             clock = (tau, dtick, delta, dt_floor, self.ring)
+            self._take_threads()
             while True:
                 status = self._substep(tuple(self.work), self.record, tuple(scheme.ends(t)), scheme.eos_params(t), clock)
                 if status != GROW:
@@ -491,6 +513,7 @@ class BlockStepper:
         previous = 0
         while True:
             clock = (tau, dtick, delta, dt_floor, self.ring)
+            self._take_threads()
             status = self._run(tuple(self.work), self.record, ends, params, clock, end, BATCH, totals)
             count += int(totals[SUBSTEPS])
             particle_steps += int(totals[UPDATES])
@@ -515,12 +538,22 @@ class BlockStepper:
             tau = int(self.work.report[NEXT_TICK])
 
 
-def thread_count(threads: int, n: int, parallel_from: int) -> int:
-    """``engine.threads`` resolved: 0 means the cores free of other work from ``parallel_from`` particles up
-    (:mod:`sph1d.engine.threads`), else one."""
-    if threads == 0:
-        return automatic_threads(numba.config.NUMBA_NUM_THREADS, n, parallel_from)
-    return threads
+def thread_count(threads: int, n: int, parallel_from: int) -> ThreadChoice:
+    """``engine.threads`` resolved: 0 means the cores free of other work from ``parallel_from`` particles up,
+    looked at again as the run goes (:mod:`sph1d.engine.threads`), else one."""
+    return ThreadChoice(threads, n, parallel_from, numba.config.NUMBA_NUM_THREADS)
+
+
+class _CompiledOnDemand(dict):
+    """{parallel: the compiled function(s) make(parallel)}, each made when first asked for."""
+
+    def __init__(self, make):
+        super().__init__()
+        self._make = make
+
+    def __missing__(self, parallel: bool):
+        self[parallel] = self._make(parallel)
+        return self[parallel]
 
 
 def energy_update(scheme: SPHScheme, integrator_name: str, *, path: str = "auto", stepping: str = "global") -> str:

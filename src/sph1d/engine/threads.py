@@ -13,7 +13,12 @@ rounded down unless within a quarter of a core of the next (a shared core costs 
 measured over ``SAMPLE`` seconds from ``/proc/stat`` (the time all cores
 spent busy, less this process's own), else taken from the one-minute load
 average; where neither is known, every thread is used.  The choice is made
-once, when a run's stepper is built.
+when a run's stepper is built and made again every ``RECHECK`` seconds of
+the run (:class:`ThreadChoice`), from the CPU time other processes used
+since the last look: a run that started alone gives up a core that another
+process has come to share, and takes it back when that process ends.  The
+numbers do not depend on it: the threaded steps give the serial ones bit
+for bit.
 """
 
 from __future__ import annotations
@@ -25,6 +30,7 @@ import time
 log = logging.getLogger(__name__)
 
 SAMPLE = 0.25  # seconds over which the busy cores are measured
+RECHECK = 5.0  # seconds of a run between two looks at the machine
 
 
 def usable_cores() -> int:
@@ -37,19 +43,27 @@ def usable_cores() -> int:
 
 def busy_cores(sample: float = SAMPLE) -> float | None:
     """Cores kept busy by other processes, measured over ``sample`` seconds; None if unknown."""
-    first, own = _cpu_times(), time.process_time()
-    if first is None:
-        return _load_average()
+    first = _look()
     time.sleep(sample)
-    second, own = _cpu_times(), time.process_time() - own
-    if second is None:
-        return _load_average()
-    busy, total = second[0] - first[0], second[1] - first[1]
-    if total <= 0.0:
-        return _load_average()
-    cores = os.cpu_count() or 1
-    wall = total / cores  # seconds of each core's time in the sample
-    return max(0.0, busy / wall - own / wall) if wall > 0.0 else None
+    busy = _busy_between(first, _look())
+    return _load_average() if busy is None else busy
+
+
+def _look() -> tuple[float, tuple[float, float] | None, float]:
+    """(now, the machine's busy and total core seconds, this process's CPU seconds)."""
+    return time.monotonic(), _cpu_times(), time.process_time()
+
+
+def _busy_between(first, second) -> float | None:
+    """Cores other processes kept busy between two looks (:func:`_look`); None if unknown."""
+    (_, before, own_before), (_, after, own_after) = first, second
+    if before is None or after is None:
+        return None
+    busy, total = after[0] - before[0], after[1] - before[1]
+    wall = total / (os.cpu_count() or 1)  # seconds of each core's time between the looks
+    if wall <= 0.0:
+        return None
+    return max(0.0, (busy - (own_after - own_before)) / wall)
 
 
 def _cpu_times() -> tuple[float, float] | None:
@@ -81,9 +95,38 @@ def automatic_threads(most: int, n: int, parallel_from: int) -> int:
     if n < parallel_from or most <= 1:
         return 1
     busy = busy_cores()
-    if busy is None:
-        return most
+    return most if busy is None else _fitting(busy, most)
+
+
+def _fitting(busy: float, most: int) -> int:
+    """Threads for the cores free of ``busy`` cores of other work (at most ``most``)."""
     free = usable_cores() - busy
     threads = max(1, min(most, int(free + 0.25)))
     log.debug("automatic threads: %d of %d (%.2f cores busy elsewhere)", threads, most, busy)
     return threads
+
+
+class ThreadChoice:
+    """The threads of a run's steps: ``engine.threads`` if set, else the automatic choice, looked at again
+    every ``RECHECK`` seconds (:meth:`now`) when it may take more than one thread."""
+
+    def __init__(self, setting: int, n: int = 0, parallel_from: int = 0, most: int = 1):
+        self.automatic = setting == 0 and n >= parallel_from and most > 1
+        self.most = most
+        self.threads = automatic_threads(most, n, parallel_from) if setting == 0 else int(setting)
+        self.changes = 0
+        self._last = _look()
+
+    def now(self) -> int:
+        """The thread count for the next step: the automatic choice made again if ``RECHECK`` seconds
+        have passed since the last look."""
+        if self.automatic and time.monotonic() - self._last[0] >= RECHECK:
+            look = _look()
+            busy = _busy_between(self._last, look)
+            self._last = look
+            threads = self.threads if busy is None else _fitting(busy, self.most)
+            if threads != self.threads:
+                log.info("automatic threads: %d, was %d (%.2f cores busy elsewhere)", threads, self.threads, busy)
+                self.threads = threads
+                self.changes += 1
+        return self.threads
