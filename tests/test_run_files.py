@@ -224,9 +224,10 @@ def _tmpfs(path, size):
         pytest.skip(f"cannot mount a small file system here: {mounted.stderr.decode().strip()}")
 
 
-# a run in which the room check always passes: as if the disk filled between the check and the write
+# a run in which the room check always passes, as if the disk filled between the check and the write,
+# and whose snapshots are stored uncompressed (so that their sizes are known)
 OPTIMIST = [sys.executable, "-c", "import sys, sph1d.io as io; io._room = lambda d: (1 << 60, 1 << 60); "
-            "from sph1d.cli import main; sys.exit(main(sys.argv[1:]))", "run"]
+            "io.COMPRESSION = {}; from sph1d.cli import main; sys.exit(main(sys.argv[1:]))", "run"]
 
 
 @pytest.mark.parametrize("size, fails", [("900k", "snapshot"), ("2500k", "gathering")])
@@ -252,6 +253,26 @@ def test_a_disk_that_fills_after_the_check_loses_no_snapshot(tmp_path, size, fai
         assert run.snapshots[0].n == 4000 and np.all(run.snapshots[0].rho > 0)
     finally:
         subprocess.run(["umount", str(disk)], check=False)
+
+
+def test_snapshots_are_stored_compressed_and_read_back_bit_for_bit(tmp_path):
+    config = sph1d.load_config("sod", n=4000, overrides=["time.t_end=0.002", "time.outputs=[0.001]",
+                                                          "problem.compare=none"])
+    simulation = sph1d.Simulation(config)
+    kept = []
+    with SnapshotWriter(tmp_path / "sod.h5", config) as writer:
+        def on_snapshot(state, step):
+            checkpoint = simulation.checkpoint()
+            writer.write(state, step, checkpoint)
+            kept.append((state.copy(), checkpoint.arrays))
+        simulation.run(on_snapshot=on_snapshot)
+    raw = sum(np.asarray(v).nbytes for state, arrays in kept for v in (*state.as_dict().values(), *arrays.values()))
+    assert (tmp_path / "sod.h5").stat().st_size < 0.5 * raw  # measured: about a quarter
+    run = read_run(tmp_path / "sod.h5")
+    for (state, arrays), read, checkpoint in zip(kept, run.snapshots, run.checkpoints):
+        for name in ("r", "u", "e", "rho", "p", "c", "m", "h"):
+            assert np.array_equal(getattr(state, name), getattr(read, name)), name
+        assert all(np.array_equal(arrays[name], checkpoint.arrays[name]) for name in arrays)
 
 
 def test_a_killed_run_leaves_its_snapshots_readable_and_restartable(tmp_path):

@@ -82,6 +82,7 @@ RUN_SUFFIXES = (".h5", ".csv", ".png")
 SNAPSHOT_FOLDER_SUFFIX = ".snapshots"  # a run's folder of snapshot files, while it writes them
 READER_PATIENCE = 30.0  # seconds a run that ends waits for readers of its file's earlier versions
 LINKED_FOLDER = "snapshot_folder"  # the attribute of a run's file that names that folder
+COMPRESSION = {"compression": "gzip", "compression_opts": 1, "shuffle": True}  # of a snapshot's arrays
 SNAPSHOT_OVERHEAD = 256 * 1024  # bytes of HDF5 metadata allowed for beyond a snapshot's data
 
 
@@ -381,7 +382,7 @@ def _write_snapshot(fh: h5py.File, state: ParticleState, step: int, checkpoint: 
     fh.attrs["t"] = state.t
     fh.attrs["step"] = step
     for name, values in state.as_dict().items():
-        fh.create_dataset(name, data=values)
+        _write_array(fh, name, values)
     if checkpoint is not None:
         _write_checkpoint(fh.create_group("restart"), checkpoint)
 
@@ -531,7 +532,14 @@ def _write_checkpoint(group: h5py.Group, checkpoint: Checkpoint) -> None:
     for side, values in checkpoint.boundaries.items():
         group.attrs[side] = np.array(values, dtype=float)
     for name, values in checkpoint.arrays.items():
-        group.create_dataset(name, data=values)
+        _write_array(group, name, values)
+
+
+def _write_array(group: h5py.Group, name: str, values) -> None:
+    """An array as a dataset, compressed (COMPRESSION: deflate, which every HDF5 reader has, after a
+    byte shuffle) unless a scalar."""
+    values = np.asarray(values)
+    group.create_dataset(name, data=values, **(COMPRESSION if values.size > 1 else {}))
 
 
 def _read_checkpoint(group: h5py.Group) -> Checkpoint:
