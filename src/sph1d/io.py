@@ -11,7 +11,7 @@ HDF5 layout (one file per run)::
                            source, sha256; the config holds it inline
     /snapshots/000000      attrs: t, step; datasets position, velocity, density,
                            pressure, specific_internal_energy, sound_speed, mass,
-                           smoothing_length
+                           smoothing_length (arrays deflate-compressed, COMPRESSION)
     /snapshots/000000/restart   what the run needs besides the particles to continue
                            bit for bit from the snapshot (sph1d.engine.restart.Checkpoint):
                            attrs stepper, steps, particle_steps, work, limits, left, right
