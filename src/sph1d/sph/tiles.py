@@ -62,11 +62,13 @@ def _classical_offset(X, Q, first, lo, hi, k, P, nu, xsph_on):
         Q[QV, o] = v
 
 
-@njit(cache=True, error_model="numpy", inline="always")
+@njit(cache=True, error_model="numpy")
 def _averaged_offset(X, Q, first, lo, hi, k, P, same, xsph_on):
-    """Like :func:`_classical_offset` for the sphere's averaged-kernel pairs (cubic spline, inlined).
+    """Like :func:`_classical_offset` for the sphere's averaged-kernel pairs (cubic spline, inlined here).
 
-    ``same`` (a literal): k = 0, the self pair of each shell.
+    ``same`` (a literal): k = 0, the self pair of each shell.  A call, not inlined: numba compiles one
+    copy per pair of literal flags, each typed on its own, which takes 2/3 of the time that typing the
+    three copies inlined in one function took (docs/speed.md); the loops are still vectorised.
     """
     i0 = uint64(lo)
     j0 = uint64(lo + k)
