@@ -351,6 +351,7 @@ class BlockStepper:
         self.scheme = scheme
         self.n = n
         self.record = tuple(scheme.record._replace(vector=bool(vector)))
+        self.vector = bool(vector)
         self.chunk = scheme.record.chunk
         self.threads = int(threads)
         # with threads, the chunks' densities and rates side by side
@@ -371,8 +372,11 @@ class BlockStepper:
         self.work = self.work._replace(X=room.X, reach=room.reach)
 
     def rates_of(self, state: ParticleState) -> Rates:
-        """Refresh ``state`` in place (h, density, pressure, sound speed) and return its rates."""
-        return self.scheme.rates(state)
+        """Refresh ``state`` in place (h, density, pressure, sound speed) and return its rates, as
+        ``SPHScheme.rates`` does, by the serial fused step of length zero (:meth:`FusedStepper.rates_of`):
+        the same numbers, from the loops the block steps compile anyway (tile_density, tile_rates, ...),
+        where ``SPHScheme.rates`` would compile the plain gather loops for this one call."""
+        return FusedStepper(self.scheme, self.n, vector=self.vector).rates_of(state)
 
     def start(self, state: ParticleState, rates: Rates) -> None:
         """Take a synchronised state and its rates."""
