@@ -303,7 +303,7 @@ def _fused_step(S0, Q0, S1, Q1, work, scheme, ends_now, eos_params, dt):
     ntx = (nx + TILE - 1) // TILE
     for t in prange(ntx):
         tile_ints[X_REACH, t] = own_reach(X, reach, t * TILE, min(nx, (t + 1) * TILE), 0, nx, nx)[0]
-    g = 0
+    g = np.int64(0)  # (a literal 0 here would have offsets_needed compiled for it too, never to run)
     for t in range(ntx):
         g = max(g, tile_ints[X_REACH, t])
     for t in prange(nt):
@@ -400,8 +400,9 @@ def step_limits(scheme, S, Q, T, report):
     """The limits of a state and its rates into the report's limit slots: (dt, particle) per criterion."""
     P = Scheme(*scheme)
     n = S.shape[1]
-    time_step_limits(P, S, Q, T, 0, n)
+    lo = np.int64(0)  # not the literal 0, for which numba would compile the callees once more
+    time_step_limits(P, S, Q, T, lo, n)
     for row in range(3):
-        best, at = first_minimum(T[row], 0, n)
+        best, at = first_minimum(T[row], lo, n)
         report[DT_SIGNAL + 2 * row] = best
         report[AT_SIGNAL + 2 * row] = at
