@@ -1,6 +1,10 @@
 """The command line around a run: inspect and plot its file, flags, tables with comments, progress."""
 
 import csv
+import re
+import subprocess
+import sys
+import time
 import warnings
 
 import numpy as np
@@ -92,6 +96,20 @@ def test_run_given_a_run_file_points_to_info_and_plot(tiny_run, tmp_path, capsys
         assert "is a run's output file (HDF5)" in err and f"sph1d info {source}" in err and "sph1d plot" in err
     assert main(["info", str(tmp_path / "missing.h5")]) == 2
     assert "no such file" in capsys.readouterr().err
+
+
+def test_the_time_in_all_counts_from_the_start_of_the_process(tiny_run, tmp_path):
+    begun = time.monotonic()  # before the interpreter starts: "in all" cannot be longer than this clock says
+    out = subprocess.run([sys.executable, "-m", "sph1d", "run", "sod", "-n", "60", "--threads", "1", "--no-plot", "-q",
+                          "-o", str(tmp_path)], capture_output=True, text=True, check=True).stdout
+    outside = time.monotonic() - begun
+    line = next(line for line in out.splitlines() if line.lstrip().startswith("wall time"))
+    steps, total, listed = re.fullmatch(r"\s*wall time\s+(\S+) s of SPH steps; (\S+) s in all \((.*)\)", line).groups()
+    parts = {name: float(seconds) for name, seconds in re.findall(r"([a-z -]+?) (-?[0-9.]+) s(?:, |$)", listed)}
+    assert list(parts)[0] == "start-up" and parts["start-up"] > 0.0  # an interpreter does not start in no time
+    assert all(seconds >= 0.0 for seconds in parts.values()), line
+    assert float(steps) + sum(parts.values()) <= float(total) + 0.05 * len(parts)  # each part rounded to 0.1 s
+    assert float(total) <= outside + 0.01  # the process's start is read in ticks of 10 ms
 
 
 def test_exact_takes_t_end_and_prints_the_waves_on_stdout(tmp_path, capsys):

@@ -21,10 +21,13 @@ fields (a field given beside it wins); assigning ``config.sph.scheme`` changes o
 from __future__ import annotations
 
 import importlib
+import time
 from typing import TYPE_CHECKING
 
-from sph1d import jit_cache
-from sph1d._version import __version__
+_IMPORTED = time.perf_counter()  # where the process's own start is unknown, a run's time "in all" starts here
+
+from sph1d import jit_cache  # noqa: E402
+from sph1d._version import __version__  # noqa: E402
 
 jit_cache.configure()  # before any compiled module: the numba cache of this version and these sources
 

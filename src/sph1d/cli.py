@@ -427,7 +427,7 @@ def _run_into(files, config, args, watch, started: float, restart=None) -> tuple
 def _summary(simulation, result, config, files, draw: bool, quiet: bool, clock) -> OSError | None:
     """Compare with the exact or reference solution, draw the figure, print the run's summary;
     returns the error of a figure that could not be written."""
-    from sph1d.progress import TimeBar
+    from sph1d.progress import TimeBar, process_age
     from sph1d.reference.errors import ReferenceSolverError
     from sph1d.verify.comparison import why_not_compared
 
@@ -461,7 +461,8 @@ def _summary(simulation, result, config, files, draw: bool, quiet: bool, clock) 
             run_figure(config, shown, profiles, comparison.label if comparison else "").savefig(files.partial[".png"])
         except OSError as err:
             failed = err
-    total = time.perf_counter() - started
+    command = time.perf_counter() - started
+    total = process_age()
     final, b = result.final, result.balance
     print(f"{config.name}: {config.particles.n} particles, nu = {config.geometry.nu}, t = {final.t:g}")
     if result.snapshots[0].t > config.time.t_start:
@@ -470,10 +471,11 @@ def _summary(simulation, result, config, files, draw: bool, quiet: bool, clock) 
     print(f"  scheme       {s.scheme}: {s.formulation}, {s.viscosity} viscosity, conductivity {s.conductivity:g}, "
           f"{simulation.energy_update} energy update")
     print(f"  steps        {result.steps}")
-    parts = [f"compiling {watch.seconds:.1f} s"] if watch.seconds >= 0.05 else []
+    parts = [f"start-up {total - command:.1f} s"]
+    parts += [f"compiling {watch.seconds:.1f} s"] if watch.seconds >= 0.05 else []
     parts += [f"{solving} {comparing:.1f} s"] if solving else []
     parts.append(f"set-up {setting_up:.1f} s")
-    parts.append(f"files{' and figure' if draw else ''} {total - setting_up - stepping - watch.seconds - comparing:.1f} s")
+    parts.append(f"files{' and figure' if draw else ''} {command - setting_up - stepping - watch.seconds - comparing:.1f} s")
     print(f"  wall time    {stepping:.2f} s of SPH steps; {total:.2f} s in all ({', '.join(parts)})")
     print(f"  mass change  {b.mass_change:.3e}")
     if result.energy_uses:

@@ -12,10 +12,12 @@ study) and knows nothing of this module.
   at the first step (after the compile of the step) and never passes 100 %.
 - :class:`TimeBar` is the same for the grid reference solver.
 - :class:`StageBar` counts the parts of a study (reference, levels, schemes).
+- :func:`process_age` is the clock of a run's time "in all": from the process's start.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 
@@ -31,6 +33,22 @@ def say(message: str) -> None:
     from tqdm import tqdm
 
     tqdm.write(message, file=sys.stderr)
+
+
+def process_age() -> float:
+    """Seconds since this process started (interpreter start-up and imports included).
+
+    On Linux from the start time in ``/proc/self/stat`` (field 22, clock ticks
+    since boot) against ``CLOCK_BOOTTIME``; elsewhere since sph1d was imported.
+    """
+    try:
+        with open("/proc/self/stat", encoding="ascii") as stat:
+            ticks = int(stat.read().rpartition(")")[2].split()[19])  # after the command's name, fields 3, 4, ...
+        return time.clock_gettime(time.CLOCK_BOOTTIME) - ticks / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError, AttributeError):
+        from sph1d import _IMPORTED
+
+        return time.perf_counter() - _IMPORTED
 
 
 class CompileWatch:
