@@ -70,6 +70,7 @@ nav:
       - guide/eos.md
       - guide/outputs.md
       - guide/studies.md
+      - sweeps.md
       - guide/python.md
   - The paper reproduced:
       - Where sph1d departs from the paper: reproduction.md

@@ -96,6 +96,9 @@ def test_mentions_of_pages_become_links():
     assert "[docs/engine.md](../engine.md)" in linked and "[`docs/speed.md`](../speed.md)" in linked
     assert "not docs/none.md" in linked and linked.endswith("\n    docs/engine.md in code")
     assert site_hooks.on_page_content("a :class:<code>Profile</code> :func:x", None, None, None) == "a <code>Profile</code> :func:x"
+    shown = site_hooks.on_page_content("a :class:<code>~sph1d.io.RunFile</code>, <code>list of :class:`~a.Region`</code>, "
+                                       "<code>~/.cache</code>", None, None, None)
+    assert shown == "a <code>RunFile</code>, <code>list of Region</code>, <code>~/.cache</code>"  # ~: the last name
 
 
 class _Page(HTMLParser):

@@ -17,7 +17,8 @@ once (in the registries) and the README's sections are not copied:
 An unknown directive or README section stops the build.  After that, every
 mention of a page of docs/ (``docs/engine.md``, with or without backticks)
 outside code becomes a link to that page, and the Sphinx roles of the
-docstrings (``:class:`Simulation` ``) are shown as plain code.
+docstrings (``:class:`Simulation` ``) are shown as plain code, a target
+marked ``~`` by its last name only (``:class:`~sph1d.io.RunFile` `` as ``RunFile``).
 """
 
 from __future__ import annotations
@@ -31,7 +32,9 @@ from pathlib import Path
 
 DIRECTIVE = re.compile(r"<!--\s*sph1d:(?P<what>[\w-]+)(?:\s+(?P<arg>[^>]*?))?\s*-->")
 MENTION = re.compile(r"(?<!\]\()(?<![\[/\w])(?P<tick>`?)docs/(?P<page>[\w/-]+\.md)(?P=tick)")
-ROLE = re.compile(r":(?:func|class|mod|meth|data|attr|exc|obj):(?=<code>)")
+ROLES = r":(?:func|class|mod|meth|data|attr|exc|obj):"
+ROLE = re.compile(ROLES + r"<code>(?:~(?:[\w.]*\.)?)?")  # a role before code: the role, and the path of a ~ target
+ROLE_IN_CODE = re.compile(ROLES + r"`(?:~(?:[\w.]*\.)?)?([^`]*)`")  # a role left inside code (a parameter's type)
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -203,4 +206,4 @@ def on_page_markdown(markdown: str, page, config, files) -> str:
 
 
 def on_page_content(html: str, page, config, files) -> str:
-    return ROLE.sub("", html)
+    return ROLE_IN_CODE.sub(r"\1", ROLE.sub("<code>", html))
