@@ -552,7 +552,8 @@ def cmd_converge(args) -> int:
     from sph1d.plotting import error_figure
 
     errors = {"SPH": result.l1, **result.grid_errors}
-    fig = error_figure(result.spacing, errors, title=f"{config.name}: L1(ρ) against the {result.reference_label}")
+    fig = error_figure(result.spacing, errors, title=f"{config.name}: L1(ρ) against the {result.reference_label}",
+                       h_factor=config.sph.h_factor)
     fig.savefig(outdir / "convergence.png")
     print(f"{config.name}: L1(rho) against the {result.reference_label}")
     print(f"  {'N':>7} {'L1(rho)':>12} {'order':>7} {'steps':>8} {'wall s':>8} {'energy':>10}")

@@ -86,7 +86,7 @@ def _frame(states, references, short: str, long: str):
             return 0.0, min(hi, SINGULAR_RANGE * top), {"value": "symlog", "linthresh": 1e-3 * top}
         span = max(float(ours.max() - ours.min()), 1e-300)
         lo, hi = max(lo, float(ours.min()) - 0.5 * span), min(hi, float(ours.max()) + 0.5 * span)
-    pad = 0.05 * max(hi - lo, 1e-300)
+    pad = 0.05 * (hi - lo if hi > lo else max(abs(hi), 1.0))  # a constant field gets a frame around its value
     return lo - pad, hi + pad, {}
 
 
@@ -197,10 +197,11 @@ def animation(target, states, profiles=(), *, particle_label: str = "SPH", refer
 
 
 def error_figure(h, errors: dict[str, Sequence[float]], *, title: str = "", ylabel: str = "L1 error of ρ",
-                 xlabel: str = "particle spacing Δ = (r_max − r_min)/N   (h = 2Δ)"):
+                 h_factor: float | None = None):
     """Log-log error against the spacing (``h``: the particle spacing, or cell width, of each level), one
     line per method: SPH first (black, solid), the others in colour, each with its own marker and dash;
-    a dotted line of slope 1 for reference."""
+    a dotted line of slope 1 for reference.  ``h_factor`` (the runs' ``sph.h_factor``) is named in the
+    x label as the smoothing length's multiple of the spacing."""
     import textwrap
 
     import numpy as np
@@ -220,7 +221,7 @@ def error_figure(h, errors: dict[str, Sequence[float]], *, title: str = "", ylab
         if first.size and np.all(np.isfinite(first)):
             spacing = np.asarray(h, dtype=float)
             ax.loglog(spacing, first[0] * spacing / spacing[0], ":", color="0.5", lw=1.0, label="slope 1")
-        ax.set_xlabel(xlabel)
+        ax.set_xlabel("particle spacing Δ = (r_max − r_min)/N" + (f"   (h = {h_factor:g}Δ)" if h_factor else ""))
         ax.set_ylabel(ylabel)
         # the spacing spans a decade or two: a tick at every measured value (log minor labels overlap)
         ax.xaxis.set_major_locator(FixedLocator(h))

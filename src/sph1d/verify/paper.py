@@ -119,8 +119,8 @@ def blast_section(outdir: Path, scale: float, grid_schemes: tuple[str, ...], ove
         f"The paper: N = {PAPER['blast_sizes'][0]} and {PAPER['blast_sizes'][1]} against the Lagrangian code VOLNA.",
         [(coarse.final, f"SPH, N = {coarse.n}"), (fine.final, f"SPH, N = {fine.n}")],
         [(study.profile, study.reference_label)], xlabel="x"))
-    error_figure(study.spacing, {"SPH": study.l1, **study.grid_errors},
-                 title="Woodward–Colella: L1(ρ) against the reference").savefig(outdir / "fig2_error_vs_h.png")
+    error_figure(study.spacing, {"SPH": study.l1, **study.grid_errors}, title="Woodward–Colella: L1(ρ) against the reference",
+                 h_factor=config.sph.h_factor).savefig(outdir / "fig2_error_vs_h.png")
     section.figures.append(Figure(
         "fig2_error_vs_h.png",
         f"Fig. 2. L1 error of the density at t = {t:g} against the particle spacing 1/N, SPH and the grid schemes "
