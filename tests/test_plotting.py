@@ -1,4 +1,4 @@
-"""The figures: one legend entry per curve, the solution drawn above the particles, axes that say what they plot."""
+"""The figures: one legend entry per curve, the solution drawn above the particles in a white halo, axes that say what they plot."""
 
 import warnings
 
@@ -31,6 +31,8 @@ def test_profiles_have_one_legend_entry_per_curve_and_the_solution_on_top():
             continue
         solution, *particles = ax.lines
         assert solution.get_color() == "black" and all(solution.get_zorder() > p.get_zorder() for p in particles)
+        (halo,) = solution.get_path_effects()  # a white stroke under the line: it reads across dark markers
+        assert halo._gc["foreground"] == "white" and halo._gc["linewidth"] > solution.get_linewidth()
         assert [p.get_color() for p in particles] == list(COLOURS[:2])  # each run its own colour
 
 

@@ -24,6 +24,7 @@ PANELS = (
 COLOURS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9")
 MARKERS = ("o", "s", "^", "v", "D", "P")
 REFERENCE_DASHES = ("-", "--", "-.", ":")
+REFERENCE_HALO = 2.6  # width in points of the white stroke under each reference line (the line itself: 0.9)
 MARKERS_UP_TO = 2000  # particles drawn as markers up to this many; as a broad line beyond (a band of markers hides the curve)
 SINGULAR_RANGE = 1e3  # a solution that runs off to infinity is drawn up to this many times the particles' largest value
 
@@ -45,12 +46,16 @@ def _unique(labels) -> list[str]:
 
 
 def _draw(ax, states, references, long: str, short: str) -> None:
-    """One panel: particles as coloured markers (or lines), the references as black lines above them."""
+    """One panel: particles as coloured markers (or lines), the references as black lines above them, each
+    with a thin white halo so that it reads across a dense band of dark markers, in colour and in grey."""
+    from matplotlib import patheffects
+
+    halo = [patheffects.withStroke(linewidth=REFERENCE_HALO, foreground="white")]
     dash = {}
     for (profile, name), shown in zip(references, _unique([n for _, n in references])):
         style = REFERENCE_DASHES[dash.setdefault(name, len(dash)) % len(REFERENCE_DASHES)]
         ax.plot(profile.position, getattr(profile, long), linestyle=style, color="black", lw=0.9, zorder=4,
-                label=shown)
+                label=shown, path_effects=halo)
     for k, (state, name) in enumerate(states):
         colour, marker = COLOURS[k % len(COLOURS)], MARKERS[k % len(MARKERS)]
         if state.n <= MARKERS_UP_TO:
