@@ -72,16 +72,23 @@ def test_small_scale_report(tmp_path):
     for needle in ("| 1.6 % |", "| 0.5958; 0.7895 |", "| 0.87–0.98 |", "| 100 |", "| 2–4 |", "| -0.4; 0 |"):
         assert needle in text, needle
     assert f"{PAPER['orders'][0]:.2f} (N = 250 → 500)" in text  # scaled: the paper's sizes beside its order
-    # each command repeats a run of the report: its -n is the N of a run row, its time measured here
+    # each command repeats a run of the report: its -n is the N of a run row, its time measured here, the whole
+    # command's (the SPH steps, the solution, the figure) or said to be less
     for section in sections:
         assert section.commands and section.seconds > 0.0
         assert sum(c.seconds for c in section.commands) <= section.seconds
+        runs = [c for c in section.commands if shlex.split(c.text)[1] == "run"]
         for command in section.commands:
             words = shlex.split(command.text)
-            assert words[0] == "sph1d" and f"`{command.text}` ({command.seconds:.0f} s here)" in text
+            said = f"`{command.text}` ({command.seconds:.0f} s here" + (f", {command.note}" if command.note else "") + ")"
+            assert words[0] == "sph1d" and said in text
             if words[1] == "run":
                 n = words[words.index("-n") + 1]
-                assert any(row.quantity == f"run, N = {n}" for row in section.rows), (command.text, section.rows)
+                row = next((row for row in section.rows if row.quantity == f"run, N = {n}"), None)
+                assert row is not None, (command.text, section.rows)
+                steps = float(re.search(r"steps, ([0-9.]+) s", row.sph1d).group(1))
+                assert command.seconds >= steps  # more than the SPH steps: their solution and figure too
+                assert ("its figure left out" in command.note) == (len(runs) > 1), command.note
     assert sum(s.seconds for s in sections) <= seconds
     blast = sections[0]
     assert shlex.split(blast.commands[0].text)[2:] == ["blast", "--n0", "20", "--levels", "2", "--grid-schemes", "godunov",

@@ -211,31 +211,57 @@ def profile_section(title, anchor, problem, outdir, scale, *, nu=None, sizes=Non
         shared = executor.workers > 1 and len(configs) > 1
         side_by_side = [apply_overrides(c, ["engine.threads=1"]) if shared and c.engine.threads == 0 else c for c in configs]
         runs = executor.map(run_result, side_by_side[::-1], label=problem)[::-1]  # the longest first
+    commands = []
     for n, config, result in zip(sizes, configs, runs):
+        t0 = time.perf_counter()  # what `sph1d run` does after its steps: the solution at every output time
         simulation = Simulation(config)
         results.append((config, simulation, result))
         shown = result.snapshots[1:]
-        for state in shown:
+        solved, cached = _solutions(simulation, [state.t for state in shown])
+        for state, profile in zip(shown, solved or [None] * len(shown)):
             label = f"SPH, N = {config.particles.n}" + (f", t = {state.t:g}" if len(shown) > 1 else "")
             states.append((state, label))
-            compared = simulation.compare(state)
+            compared = simulation.compare(state, profile) if profile is not None else None
             if compared is not None and n == sizes[-1]:
                 comparison, profile, error = compared
                 references.append((profile, comparison.label + (f", t = {state.t:g}" if len(shown) > 1 else "")))
                 section.rows.append(Row(f"L1(ρ), N = {config.particles.n}, t = {state.t:g}",
                                         paper_figure + " (a figure, no numbers)" if paper_figure else "—", f"{error:.3e}"))
         words = ["sph1d", "run", problem] + (["--nu", str(nu)] if nu is not None else []) + ["-n", str(config.particles.n)]
-        section.commands.append(Command(_command(words, overrides), result.wall_time))
+        note = "the grid reference read from the cache" if cached else ""
+        commands.append(Command(_command(words, overrides), result.wall_time + time.perf_counter() - t0, note))
         energy = f", energy {result.balance.energy_imbalance:+.2e}" if result.energy_uses else ""
         section.rows.append(Row(f"run, N = {config.particles.n}", "—", f"{result.steps} steps, {result.wall_time:.1f} s{energy}"))
     for statement in statements:
         section.rows += statement(results)
     times = [state.t for state in results[-1][2].snapshots[1:]]
+    t0 = time.perf_counter()
     section.figures.append(_figure(outdir, figure, caption([c.particles.n for c, _, _ in results], _times(times)),
                                    states, references, fields=fields))
+    drawing = time.perf_counter() - t0
+    if len(commands) == 1:  # the command draws this figure: its time is the whole command's
+        commands[0].seconds += drawing
+    else:  # each command draws its own run alone; this figure holds them all
+        for command in commands:
+            command.note = ", ".join(filter(None, [command.note, f"its figure left out: this section's, of all "
+                                                                  f"{len(commands)} runs, took {drawing:.1f} s"]))
+    section.commands += commands
     if scale < 1.0:
         section.notes.append(_scale_note(scale))
     return section
+
+
+def _solutions(simulation, times: list[float]):
+    """The exact or reference profiles at ``times``, as ``sph1d run`` computes them (every time at once), and
+    whether a grid reference came from the cache; ([], False) if there is nothing to compare with."""
+    comparison = simulation.comparison()
+    if comparison is None:
+        return [], False
+    if comparison.kind != "reference":
+        return comparison.profiles(times), False
+    steps = []
+    profiles = comparison.profiles(times, on_step=steps.append)
+    return profiles, not steps
 
 
 def _times(times: list[float]) -> str:

@@ -42,10 +42,12 @@ class Figure:
 
 @dataclass
 class Command:
-    """A command that repeats part of a section, and the time that part took in this report."""
+    """A command that repeats part of a section, and the time that part took in this report: the command's
+    whole work (its runs, their solutions, its figure), or what ``note`` says it counts or leaves out."""
 
     text: str
     seconds: float
+    note: str = ""
 
 
 @dataclass
@@ -115,7 +117,7 @@ class Provenance:
 
 
 def _reproduce(section: Section) -> str:
-    return "; ".join(f"`{c.text}` ({c.seconds:.0f} s here)" for c in section.commands)
+    return "; ".join(f"`{c.text}` ({c.seconds:.0f} s here{', ' + c.note if c.note else ''})" for c in section.commands)
 
 
 def write_markdown(path: Path, title: str, intro: str, sections: list[Section], provenance: Provenance, seconds: float) -> None:
