@@ -33,6 +33,8 @@ def test_profiles_have_one_legend_entry_per_curve_and_the_solution_on_top():
         assert solution.get_color() == "black" and all(solution.get_zorder() > p.get_zorder() for p in particles)
         (halo,) = solution.get_path_effects()  # a white stroke under the line: it reads across dark markers
         assert halo._gc["foreground"] == "white" and halo._gc["linewidth"] > solution.get_linewidth()
+        band = particles[1]  # the 4000 particles, drawn as a line: broader than the halo, so it shows beside it
+        assert band.get_marker() == "None" and band.get_linewidth() > halo._gc["linewidth"] + 1.0
         assert [p.get_color() for p in particles] == list(COLOURS[:2])  # each run its own colour
 
 

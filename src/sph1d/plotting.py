@@ -25,6 +25,7 @@ COLOURS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9")
 MARKERS = ("o", "s", "^", "v", "D", "P")
 REFERENCE_DASHES = ("-", "--", "-.", ":")
 REFERENCE_HALO = 2.6  # width in points of the white stroke under each reference line (the line itself: 0.9)
+BAND = REFERENCE_HALO + 1.8  # width of a run drawn as a line: it shows 0.9 pt on each side of a reference's halo
 MARKERS_UP_TO = 2000  # particles drawn as markers up to this many; as a broad line beyond (a band of markers hides the curve)
 SINGULAR_RANGE = 1e3  # a solution that runs off to infinity is drawn up to this many times the particles' largest value
 
@@ -63,7 +64,7 @@ def _draw(ax, states, references, long: str, short: str) -> None:
                     markerfacecolor=colour, markeredgecolor=colour, markeredgewidth=0.3, alpha=0.85, zorder=3,
                     label=name)
         else:
-            ax.plot(state.r, getattr(state, short), "-", color=colour, lw=2.8, alpha=0.8, zorder=3, label=name)
+            ax.plot(state.r, getattr(state, short), "-", color=colour, lw=BAND, alpha=0.8, zorder=3, label=name)
 
 
 def _frame(states, references, short: str, long: str):

@@ -243,8 +243,9 @@ def profile_section(title, anchor, problem, outdir, scale, *, nu=None, sizes=Non
         commands[0].seconds += drawing
     else:  # each command draws its own run alone; this figure holds them all
         for command in commands:
-            command.note = ", ".join(filter(None, [command.note, f"its figure left out: this section's, of all "
-                                                                  f"{len(commands)} runs, took {drawing:.1f} s"]))
+            runs = "both runs" if len(commands) == 2 else f"all {len(commands)} runs"
+            command.note = ", ".join(filter(None, [command.note, f"its figure left out: this section's, of {runs}, "
+                                                                  f"took {drawing:.1f} s"]))
     section.commands += commands
     if scale < 1.0:
         section.notes.append(_scale_note(scale))
