@@ -24,6 +24,8 @@ PANELS = (
 COLOURS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9")
 MARKERS = ("o", "s", "^", "v", "D", "P")
 REFERENCE_DASHES = ("-", "--", "-.", ":")
+REFERENCE_HALO = 2.6  # width in points of the white stroke under each reference line (the line itself: 0.9)
+BAND = REFERENCE_HALO + 1.8  # width of a run drawn as a line: it shows 0.9 pt on each side of a reference's halo
 MARKERS_UP_TO = 2000  # particles drawn as markers up to this many; as a broad line beyond (a band of markers hides the curve)
 SINGULAR_RANGE = 1e3  # a solution that runs off to infinity is drawn up to this many times the particles' largest value
 
@@ -45,12 +47,16 @@ def _unique(labels) -> list[str]:
 
 
 def _draw(ax, states, references, long: str, short: str) -> None:
-    """One panel: particles as coloured markers (or lines), the references as black lines above them."""
+    """One panel: particles as coloured markers (or lines), the references as black lines above them, each
+    with a thin white halo so that it reads across a dense band of dark markers, in colour and in grey."""
+    from matplotlib import patheffects
+
+    halo = [patheffects.withStroke(linewidth=REFERENCE_HALO, foreground="white")]
     dash = {}
     for (profile, name), shown in zip(references, _unique([n for _, n in references])):
         style = REFERENCE_DASHES[dash.setdefault(name, len(dash)) % len(REFERENCE_DASHES)]
         ax.plot(profile.position, getattr(profile, long), linestyle=style, color="black", lw=0.9, zorder=4,
-                label=shown)
+                label=shown, path_effects=halo)
     for k, (state, name) in enumerate(states):
         colour, marker = COLOURS[k % len(COLOURS)], MARKERS[k % len(MARKERS)]
         if state.n <= MARKERS_UP_TO:
@@ -58,7 +64,7 @@ def _draw(ax, states, references, long: str, short: str) -> None:
                     markerfacecolor=colour, markeredgecolor=colour, markeredgewidth=0.3, alpha=0.85, zorder=3,
                     label=name)
         else:
-            ax.plot(state.r, getattr(state, short), "-", color=colour, lw=2.8, alpha=0.8, zorder=3, label=name)
+            ax.plot(state.r, getattr(state, short), "-", color=colour, lw=BAND, alpha=0.8, zorder=3, label=name)
 
 
 def _frame(states, references, short: str, long: str):
@@ -86,7 +92,7 @@ def _frame(states, references, short: str, long: str):
             return 0.0, min(hi, SINGULAR_RANGE * top), {"value": "symlog", "linthresh": 1e-3 * top}
         span = max(float(ours.max() - ours.min()), 1e-300)
         lo, hi = max(lo, float(ours.min()) - 0.5 * span), min(hi, float(ours.max()) + 0.5 * span)
-    pad = 0.05 * max(hi - lo, 1e-300)
+    pad = 0.05 * (hi - lo if hi > lo else max(abs(hi), 1.0))  # a constant field gets a frame around its value
     return lo - pad, hi + pad, {}
 
 
@@ -197,10 +203,11 @@ def animation(target, states, profiles=(), *, particle_label: str = "SPH", refer
 
 
 def error_figure(h, errors: dict[str, Sequence[float]], *, title: str = "", ylabel: str = "L1 error of ρ",
-                 xlabel: str = "particle spacing Δ = (r_max − r_min)/N   (h = 2Δ)"):
+                 h_factor: float | None = None):
     """Log-log error against the spacing (``h``: the particle spacing, or cell width, of each level), one
     line per method: SPH first (black, solid), the others in colour, each with its own marker and dash;
-    a dotted line of slope 1 for reference."""
+    a dotted line of slope 1 for reference.  ``h_factor`` (the runs' ``sph.h_factor``) is named in the
+    x label as the smoothing length's multiple of the spacing."""
     import textwrap
 
     import numpy as np
@@ -220,7 +227,7 @@ def error_figure(h, errors: dict[str, Sequence[float]], *, title: str = "", ylab
         if first.size and np.all(np.isfinite(first)):
             spacing = np.asarray(h, dtype=float)
             ax.loglog(spacing, first[0] * spacing / spacing[0], ":", color="0.5", lw=1.0, label="slope 1")
-        ax.set_xlabel(xlabel)
+        ax.set_xlabel("particle spacing Δ = (r_max − r_min)/N" + (f"   (h = {h_factor:g}Δ)" if h_factor else ""))
         ax.set_ylabel(ylabel)
         # the spacing spans a decade or two: a tick at every measured value (log minor labels overlap)
         ax.xaxis.set_major_locator(FixedLocator(h))
