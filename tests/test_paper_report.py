@@ -86,8 +86,9 @@ def test_small_scale_report(tmp_path):
                 n = words[words.index("-n") + 1]
                 row = next((row for row in section.rows if row.quantity == f"run, N = {n}"), None)
                 assert row is not None, (command.text, section.rows)
-                steps = float(re.search(r"steps, ([0-9.]+) s", row.sph1d).group(1))
-                assert command.seconds >= steps  # more than the SPH steps: their solution and figure too
+                printed = re.search(r"steps, ([0-9.]+) s", row.sph1d).group(1)
+                rounding = 0.5 * 10.0 ** -len(printed.partition(".")[2])  # the row prints the steps' time rounded
+                assert command.seconds >= float(printed) - rounding  # the SPH steps, their solution and figure
                 assert ("its figure left out" in command.note) == (len(runs) > 1), command.note
     assert sum(s.seconds for s in sections) <= seconds
     blast = sections[0]
