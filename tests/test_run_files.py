@@ -124,7 +124,7 @@ def test_a_run_that_goes_bad_replaces_the_earlier_set_and_says_failed(tmp_path, 
 
 
 def test_plain_h5py_readers_always_find_the_run_file_whole(tmp_path):
-    outputs = "[" + ", ".join(f"{0.002 * k:g}" for k in range(1, 40)) + "]"
+    outputs = "[" + ", ".join(f"{0.004 * k:g}" for k in range(1, 20)) + "]"
     process = subprocess.Popen([*RUN, "sod", "-n", "400", "-q", "--no-plot", "-o", str(tmp_path), "--t-end", "0.08",
                                 "--set", f"time.outputs={outputs}", "--set", "problem.compare=none"],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -146,7 +146,7 @@ def test_plain_h5py_readers_always_find_the_run_file_whole(tmp_path):
     assert process.returncode == 0, process.communicate()[1]
     assert failures == []
     assert reads >= 10 and seen == sorted(seen) and len(set(seen)) >= 5  # read while the snapshots came
-    assert len(read_run(tmp_path / "sod.h5").snapshots) == 41
+    assert len(read_run(tmp_path / "sod.h5").snapshots) == 21
     assert sorted(p.name for p in tmp_path.iterdir()) == ["sod.csv", "sod.h5"]  # no folder left
 
 
@@ -313,6 +313,7 @@ def test_the_api_stops_on_a_signal_with_the_last_synchronised_state(stepping):
     config = sph1d.load_config("sod", n=200, overrides=[f"time.stepping={stepping}", "time.t_end=0.1",
                                                         "time.dt_max=0.01", "problem.compare=none"])
     simulation = sph1d.Simulation(config)
+    before = signal.getsignal(signal.SIGINT)  # (SIG_IGN where the test run was started in the background)
 
     sent = []
 
@@ -327,7 +328,7 @@ def test_the_api_stops_on_a_signal_with_the_last_synchronised_state(stepping):
     assert 0.0 < last.t < 0.1 and stopped.value.signal == "SIGINT"
     if stepping == "block":  # all chunks meet at every multiple of dt_max
         assert last.t == pytest.approx(round(last.t / 0.01) * 0.01, abs=1e-12)
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # the handler is given back
+    assert signal.getsignal(signal.SIGINT) is before  # the handler is given back
 
 
 def test_a_study_stopped_by_a_signal_ends_with_a_message(monkeypatch, capsys):

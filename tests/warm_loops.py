@@ -25,13 +25,15 @@ PLAIN, BLOCK, THREADS, COMPATIBLE = "engine.path=plain", "time.stepping=block", 
 PAPER, OMANG = "sph.formulation=paper", "sph.formulation=omang"
 
 #: family: its runs as (problem, nu, overrides); handed out in this order, so that the sphere's pair terms
-#: (in its first family) are compiled before its other families need them
+#: (in its first family) are compiled before its other families need them, and so that on two processes the
+#: longest family (the cylinder) starts at once: sphere then planar on one, the rest on the other (measured
+#: 174 + 171 s against 200 + 94 + 65 s; in the order sphere, planar, cylinder the cylinder started last)
 FAMILIES = {
     "sphere": [("sod", 2, [OMANG]), ("sod", 2, [OMANG, COMPATIBLE])],
-    "planar": [("sod", 0, []), ("sod", 0, [COMPATIBLE]), ("sod", 0, [PLAIN]), ("sod", 0, [BLOCK]),
-               ("sod", 0, [THREADS])],
     "cylinder": [("sod", 1, [OMANG]), ("sod", 1, [OMANG, COMPATIBLE]), ("sod", 1, [PAPER]), ("sod", 1, [PAPER, PLAIN]),
                  ("sod", 1, [OMANG, BLOCK])],
+    "planar": [("sod", 0, []), ("sod", 0, [COMPATIBLE]), ("sod", 0, [PLAIN]), ("sod", 0, [BLOCK]),
+               ("sod", 0, [THREADS])],
     "sphere with the paper's formulation": [("sod", 2, [PAPER]), ("sod", 2, [PAPER, PLAIN])],
     "sphere's block steps": [("sod", 2, [OMANG, BLOCK]), ("sod", 2, [OMANG, BLOCK, THREADS])],
 }
