@@ -26,8 +26,7 @@ PAPER, OMANG = "sph.formulation=paper", "sph.formulation=omang"
 
 #: family: its runs as (problem, nu, overrides); handed out in this order, so that the sphere's pair terms
 #: (in its first family) are compiled before its other families need them, and so that on two processes the
-#: longest family (the cylinder) starts at once: sphere then planar on one, the rest on the other (measured
-#: 174 + 171 s against 200 + 94 + 65 s; in the order sphere, planar, cylinder the cylinder started last)
+#: longest family (the cylinder, 200-250 s) starts at once (after the planar family, it ended the warm-up at 372 s)
 FAMILIES = {
     "sphere": [("sod", 2, [OMANG]), ("sod", 2, [OMANG, COMPATIBLE])],
     "cylinder": [("sod", 1, [OMANG]), ("sod", 1, [OMANG, COMPATIBLE]), ("sod", 1, [PAPER]), ("sod", 1, [PAPER, PLAIN]),
