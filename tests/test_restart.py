@@ -156,3 +156,14 @@ def test_the_restart_time_picks_a_snapshot_and_unknown_times_are_refused(tmp_pat
         Simulation.from_snapshot(path, time=0.5 * t0)
     with pytest.raises(sph1d.ConfigError, match="must be later"):
         Simulation.from_snapshot(path, t_end=0.5 * t0)
+
+
+def test_a_restart_to_an_earlier_end_drops_the_later_outputs(tmp_path, caplog):
+    config = _with(sph1d.load_config("sod", n=60), t_end=0.02, outputs=[0.005, 0.015])
+    simulation = Simulation(config)
+    with SnapshotWriter(tmp_path / "a.h5", simulation.config) as writer:
+        simulation.run(on_snapshot=lambda s, k: writer.write(s, k, simulation.checkpoint()))
+    continued = restart(tmp_path / "a.h5", time=0.005, t_end=0.01)
+    assert "dropped 0.015" in caplog.text
+    assert [s.t for s in continued.snapshots][-1] == 0.01
+    _assert_same(continued.final, Simulation(_with(config, t_end=0.01, outputs=[0.005])).run().final)

@@ -26,15 +26,13 @@ file's end time.
 from __future__ import annotations
 
 import copy
-import logging
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from sph1d.config import ConfigError
-
-log = logging.getLogger(__name__)
+from sph1d.problems import drop_outputs_outside
 
 GLOBAL_STEPPERS = ("plain", "fused")  # their checkpoints are the same kind: the rates
 
@@ -103,10 +101,7 @@ def from_snapshot(cls, source, *, time: float | None = None, t_end: float | None
         if not (math.isfinite(t_end) and t_end > state.t):
             raise ConfigError(f"--t-end {t_end!r} must be later than the snapshot the run continues from (t = {state.t:.10g})")
         config.time.t_end = float(t_end)
-        later = [s for s in config.time.outputs if s > t_end]
-        if later:  # as a shorter --t-end of a new run does
-            config.time.outputs = [s for s in config.time.outputs if s <= t_end]
-            log.warning("time.outputs: dropped %s, after --t-end %g", ", ".join(f"{s:g}" for s in later), t_end)
+        drop_outputs_outside(config.time)  # as a shorter --t-end of a new run does
     simulation = cls(config, **kwargs)
     if simulation.state.n != state.n:
         raise ConfigError(f"the snapshot at t = {state.t:.10g} has {state.n} particles, its configuration {simulation.state.n}")

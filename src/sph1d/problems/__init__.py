@@ -122,6 +122,11 @@ def _drop_outputs_outside(config: Config, base: Config) -> None:
     t = config.time
     if t.outputs != base.time.outputs or (t.t_start, t.t_end) == (base.time.t_start, base.time.t_end):
         return
+    drop_outputs_outside(t)
+
+
+def drop_outputs_outside(t) -> None:
+    """The output times of ``t`` (a config's [time]) outside its [t_start, t_end] dropped, with a warning."""
     dropped = [s for s in t.outputs if not t.t_start <= s <= t.t_end]
     if dropped:
         t.outputs = [s for s in t.outputs if t.t_start <= s <= t.t_end]
