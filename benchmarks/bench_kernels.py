@@ -1,13 +1,20 @@
-"""What the sphere's averaged kernel costs: per call, and per step of the Omang formulation in a sphere.
+"""What the sphere's averaged kernel costs: per call, per pair of the rates loop, and per step of the Omang
+formulation in a sphere.
 
     python benchmarks/bench_kernels.py [--sizes 4000 10000 20000] [--repeat 3] [--against COMMIT] [--scratch DIR]
 
-Two tables, each measurement in a fresh process (one thread, after a
+Three tables, each measurement in a fresh process (one thread, after a
 warm-up that compiles), the best of ``--repeat``:
 
 - the kernels alone: the shell's (``shell_kernel``, inlined) and the
   ring's (``averaged_kernel``, a call), value and both derivatives, in a
   compiled loop over pairs at |r - r'| < 2h, r < 6h; nanoseconds per pair;
+- the offset-major rates loops alone (sph.tiles), one offset over 4000
+  particles of a converging flow, called from compiled code as the steps
+  call them: the sphere's averaged pairs (cubic), with and without XSPH,
+  and the classical pairs, planar and spherical, for scale; nanoseconds
+  per pair (a loop that falls out of its SIMD code shows here, about 3x
+  slower: docs/speed.md §3);
 - a step: Noh's implosion and Sedov's blast in the sphere, the Omang
   formulation (averaged-kernel pairs everywhere), fused global steps, one
   thread, for the cubic spline (the vectorised tile loops) and Wendland C4
@@ -60,6 +67,51 @@ for name in KERNELS:
     for _ in range(10):
         start = time.perf_counter()
         loop(kind, r, rp, 1.0, out)
+        best = min(best, time.perf_counter() - start)
+    result[name] = 1e9 * best / n
+print(json.dumps(result))
+"""
+
+PAIRS = r"""
+import json, sys, time
+import numpy as np
+from numba import njit
+import sph1d
+from sph1d.sph import layout, tiles, variants
+def scheme(problem):
+    config = sph1d.load_config(problem, n=200, overrides=["problem.compare=none", "engine.threads=1"])
+    return layout.Scheme(*sph1d.Simulation(config).scheme.record)
+sphere, planar = scheme("sedov"), scheme("sod")
+classical_planar = variants.specialised(tiles._classical_offset, variants.loop_constants(planar))
+classical_sphere = variants.specialised(tiles._classical_offset, variants.loop_constants(sphere))
+@njit(error_model="numpy")
+def shell(X, Q, lo, hi, P):
+    tiles._averaged_offset(X, Q, 0, lo, hi, 1, P, False, False)
+@njit(error_model="numpy")
+def shell_xsph(X, Q, lo, hi, P):
+    tiles._averaged_offset(X, Q, 0, lo, hi, 1, P, False, True)
+@njit(error_model="numpy")
+def classical_0(X, Q, lo, hi, P):
+    classical_planar(X, Q, 0, lo, hi, 1, P, 0, True)
+@njit(error_model="numpy")
+def classical_2(X, Q, lo, hi, P):
+    classical_sphere(X, Q, 0, lo, hi, 1, P, 2, False)
+n = 4000
+r = np.linspace(0.1, 1.0, n + 64)
+X = np.zeros((layout.NX, r.size))
+X[layout.XR], X[layout.XH], X[layout.XU] = r, 2.0 * (r[1] - r[0]), -0.1 * r
+X[layout.XC], X[layout.XRHO], X[layout.XP], X[layout.XA], X[layout.XE] = 1.0, 1.0, 1.0 + r, 1.0 + r, 1.0
+X[layout.XM], X[layout.XMU], X[layout.XRNU] = 1e-4, 1e-4, r * r
+X[layout.XW] = X[layout.XRNU] * X[layout.XU]
+Q = np.zeros((len(layout.RATE_ROWS), r.size))
+result = {}
+for name, loop, P in (("shell", shell, sphere), ("shell + xsph", shell_xsph, sphere),
+                      ("classical planar + xsph", classical_0, planar), ("classical sphere", classical_2, sphere)):
+    loop(X, Q, 10, 10 + n, P)
+    best = float("inf")
+    for _ in range(20):
+        start = time.perf_counter()
+        loop(X, Q, 10, 10 + n, P)
         best = min(best, time.perf_counter() - start)
     result[name] = 1e9 * best / n
 print(json.dumps(result))
@@ -132,6 +184,13 @@ def main() -> None:
                 times = {label: row[kernel] for label, row in rows.items()}
                 for label, ns in times.items():
                     print(f"{average:<7} {kernel:<12} {ns:>8.1f}{versus(times, label)}", flush=True)
+        print()
+        print(f"{'rates loop':<24} {'ns/pair':>8}" + ("  tree" if len(trees) > 1 else ""))
+        rows = measure(PAIRS, {}, args.repeat, trees)
+        for loop in next(iter(rows.values())):
+            times = {label: row[loop] for label, row in rows.items()}
+            for label, ns in times.items():
+                print(f"{loop:<24} {ns:>8.1f}{versus(times, label)}", flush=True)
         print()
         print(f"{'problem':<7} {'kernel':<12} {'N':>6} {'steps':>5} {'steps/s':>8} {'us/step':>8}"
               + ("  tree" if len(trees) > 1 else ""))

@@ -183,6 +183,19 @@ def viscous_signal(P, c, mu):
     return sound_signal(P, c) - 1.2 * P.beta * mu
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def raised(v, speed, where):
+    """The signal speed v (>= 0) raised to ``speed`` where ``where``: max(v, speed if where else 0).
+
+    The same number as ``if where: v = max(v, speed)``, without the branch:
+    a branch on the pair test here keeps the offset-major loops of
+    :mod:`sph1d.sph.tiles` from running their SIMD code (LLVM then stores v
+    through a choice of two addresses, and the run-time overlap check of
+    the vectorised loop fails on every call: docs/speed.md §3).
+    """
+    return max(v, speed if where else 0.0)
+
+
 class Pair(NamedTuple):
     """The fields of particles i and j that a pair's terms read (from the packed array X)."""
 
@@ -235,8 +248,7 @@ def _pair_common(p, v):
     d = p.ri - p.rj
     hij = pair_h(p.hi, p.hj)
     near = interact(d, hij)
-    if near:
-        v = max(v, abs(p.ui - p.uj))
+    v = raised(v, abs(p.ui - p.uj), near)
     return d, hij, near, p.wi - p.wj, 0.5 * (p.ci + p.cj), 0.5 * (p.rhoi + p.rhoj), v
 
 
@@ -258,16 +270,14 @@ def classical_terms(p, P, v, nu, kind):
     mu = pair_mu(P, d, hij, dw, p.ui - p.uj, rbar_nu) if dw * d < 0.0 else 0.0
     approaching = mu < 0.0
     visc = viscosity(P, mu, cij, rhoij) if approaching else 0.0
-    if near and approaching:
-        v = max(v, viscous_signal(P, p.ci, mu))
+    v = raised(v, viscous_signal(P, p.ci, mu), near and approaching)
     g = SIGMA[kind, 0] * df / (hij * hij)
     dwdr = g if d >= 0.0 else -g
     flux = dw / p.rnu_j
     t_rho = p.mu_j * flux * dwdr
     t_u = -p.mu_j * (p.ai + p.aj + visc) * dwdr
     heat, vc = conduction(P, p, rhoij, rbar_nu / power(p.ri, nu) * p.mu_j * g)
-    if near:
-        v = max(v, P.conductivity * vc)
+    v = raised(v, P.conductivity * vc, near)
     t_e = p.mu_j * flux * (p.ai + 0.5 * visc) * dwdr + heat
     c = -p.mu_j * (p.ai + 0.5 * visc) * dwdr  # t_e = s u_i + c u_j + heat
     s = -c * (power(p.ri, nu) / p.rnu_j)
@@ -297,12 +307,10 @@ def averaged_terms(p, P, v, same, nu, kind, k_i, k_j):
         else:
             mu = pair_mu(P, d, hij, dw, p.ui - p.uj, power(0.5 * (ri + p.rj), nu))
         visc = viscosity(P, mu, cij, rhoij)
-        if near and mu < 0.0:
-            v = max(v, viscous_signal(P, p.ci, mu))
+        v = raised(v, viscous_signal(P, p.ci, mu), near and mu < 0.0)
     t_rho = p.mj * div
     heat, vc = conduction(P, p, rhoij, -0.5 * p.mj * abs(k_i - k_j))
-    if near:
-        v = max(v, P.conductivity * vc)
+    v = raised(v, P.conductivity * vc, near)
     f = shape(kind, 1, abs(d) / hij)[0]
     if P.viscosity == RADIAL:  # the viscous force weighted to the outer particle of the pair
         t_u = -p.mj * ((p.ai + p.aj) + 2.0 * f_i * visc) * k_i

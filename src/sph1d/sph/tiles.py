@@ -68,8 +68,7 @@ def _averaged_offset(X, Q, first, lo, hi, k, P, same, xsph_on):
 
     ``same`` (a literal): k = 0, the self pair of each shell.  A call, not inlined: numba compiles one
     copy per pair of literal flags, each typed on its own, which takes 2/3 of the time that typing the
-    three copies inlined in one function took (docs/speed.md).  Its assembly has a vectorised body,
-    but runs never enter it (docs/speed.md §3: 150 ns a pair, against 46 before the engine was rebuilt).
+    three copies inlined in one function took (docs/speed.md).
     """
     i0 = uint64(lo)
     j0 = uint64(lo + k)
