@@ -73,6 +73,40 @@ def test_radial_viscosity_conserves_energy_where_the_pairs_do(nu, formulation):
         assert abs(total) > 1e-6 * scale
 
 
+# -- the signal speed ---------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("conductivity", [0.0, 1.0])
+def test_signal_speed_is_the_largest_of_its_terms(conductivity):
+    """v_i = max(c_i (1 + 1.2 alpha), |u_i - u_j|, c_i (1 + 1.2 alpha) - 1.2 beta mu_ij, alpha_c v_c) over the
+    neighbours j with |r_i - r_j| < 2 h_ij (the viscous term where the pair approaches), evaluated here pair
+    by pair in Python for the particles that no ghost reaches, on an uneven spacing."""
+    rng = np.random.default_rng(3)
+    edges = np.linspace(0.0, 1.0, 81) ** 2  # spacing, and h, growing outward
+    state = _lattice(0, 0.0, 1.0, 80)
+    state.r, state.m = 0.5 * (edges[1:] + edges[:-1]), np.diff(edges)
+    state.u = rng.normal(0.0, 1.0, state.n)
+    state.e = rng.uniform(1.0, 3.0, state.n)
+    sph = SPHSection(viscosity="paper", alpha=1.0, beta=2.0, conductivity=conductivity)
+    rates = SPHScheme(0, IdealGas(1.4), Wall(0.0), Wall(1.0), sph).rates(state)  # (refreshes rho, p, c, h)
+    r, u, p, c, h, rho = state.r, state.u, state.p, state.c, state.h, state.rho
+    inner = np.flatnonzero((r > 3.0 * h.max()) & (r < 1.0 - 3.0 * h.max()))
+    assert inner.size > 30
+    for i in inner:
+        base = c[i] * (1.0 + 1.2 * sph.alpha)
+        speeds = [base]
+        for j in range(state.n):
+            d, hij = r[i] - r[j], 0.5 * (h[i] + h[j])
+            if j == i or abs(d) >= 2.0 * hij:
+                continue
+            speeds.append(abs(u[i] - u[j]))
+            if (u[i] - u[j]) * d < 0.0:
+                mu = -abs(hij * (u[i] - u[j]) * d) / (d * d + sph.eta**2 * hij * hij)
+                speeds.append(base - 1.2 * sph.beta * mu)
+            speeds.append(conductivity * np.sqrt(abs(p[i] - p[j]) / (0.5 * (rho[i] + rho[j]))))
+        assert rates.vsig[i] == pytest.approx(max(speeds), rel=1e-12), i
+
+
 # -- the artificial conductivity -----------------------------------------------------------
 
 

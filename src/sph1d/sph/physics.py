@@ -188,10 +188,10 @@ def raised(v, speed, where):
     """The signal speed v (>= 0) raised to ``speed`` where ``where``: max(v, speed if where else 0).
 
     The same number as ``if where: v = max(v, speed)``, without the branch:
-    a branch on the pair test here keeps the offset-major loops of
-    :mod:`sph1d.sph.tiles` from running their SIMD code (LLVM then stores v
-    through a choice of two addresses, and the run-time overlap check of
-    the vectorised loop fails on every call: docs/speed.md §3).
+    that branch kept the sphere's averaged-pair loop of :mod:`sph1d.sph.tiles`
+    from running its SIMD code (LLVM stored v through a choice of two
+    addresses, and the run-time overlap check of the vectorised loop failed
+    on every call: docs/speed.md §3).
     """
     return max(v, speed if where else 0.0)
 
