@@ -1,7 +1,5 @@
 """``python -m sph1d`` is the ``sph1d`` command."""
 
-import sys
+from sph1d.cli import command
 
-from sph1d.cli import main
-
-sys.exit(main())
+command()

@@ -21,6 +21,7 @@ SIGINT (130) or SIGTERM (143).
 from __future__ import annotations
 
 import argparse
+import gc
 import logging
 import signal
 import sys
@@ -206,8 +207,24 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def command() -> None:
+    """The ``sph1d`` command: :func:`main` in a process of its own, and its exit code.
+
+    The process lives for one command, so Python's cycle collector is made
+    to run rarely (it walked numba's many objects again and again while the
+    compiled loops loaded) and to skip, at exit, what is still alive
+    (``gc.freeze``): together 0.2-0.3 s of a later ``sph1d run sod
+    --no-plot`` (docs/speed.md section 4).  :func:`main` leaves the collector
+    as it is: the tests call it in their own process.
+    """
+    gc.set_threshold(100_000, 50, 100)
+    code = main()
+    gc.freeze()
+    sys.exit(code)
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``sph1d`` command."""
+    """The commands of ``sph1d``: parse ``argv``, run the command, return its exit code."""
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s: %(message)s")
     args.cold = args.command in COMPILING and nothing_compiled()
