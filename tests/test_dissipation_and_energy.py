@@ -161,6 +161,12 @@ def test_conductivity_reduces_the_pressure_blip_of_a_planar_contact():
 # -- the compatible energy update ----------------------------------------------------------
 
 
+#: the compatible update in a cylinder runs with -m slow: these tests alone would compile that variant of the
+#: loops (38 s on a 2 GHz core) for the default run; the update is the same gather code in every geometry, and
+#: the cylinder's ring kernel has default tests of its own
+CYLINDER_COMPATIBLE = pytest.mark.slow
+
+
 def _imbalance(problem, nu, n, *overrides):
     config = sph1d.load_config(problem, nu=nu, n=n, overrides=["sph.energy=compatible", "problem.compare=none",
                                                                *overrides])
@@ -171,11 +177,11 @@ def _imbalance(problem, nu, n, *overrides):
     ("sod", 0, 200, ()),                                    # two fixed walls
     ("sod", 2, 200, ("boundaries.right=piston",)),          # centre and a piston at rest (its work counted)
     ("noh", 0, 100, ()),                                    # a wall and a piston
-    ("noh", 1, 100, ()),                                    # centre and a piston
+    pytest.param("noh", 1, 100, (), marks=CYLINDER_COMPATIBLE),   # centre and a piston
     ("noh", 2, 100, ("sph.viscosity=radial", "sph.conductivity=1.0")),
     ("guderley", 2, 200, ()),                               # the exact piston of the converging shock
     ("sod", 0, 200, ("time.integrator=euler",)),
-    ("sod", 1, 200, ("boundaries.right=piston",)),          # a piston at rest: its ghost work is counted
+    pytest.param("sod", 1, 200, ("boundaries.right=piston",), marks=CYLINDER_COMPATIBLE),  # a piston at rest
 ])
 def test_compatible_update_conserves_total_energy_to_round_off(problem, nu, n, overrides):
     assert abs(_imbalance(problem, nu, n, *overrides)) < 1e-12
@@ -186,7 +192,7 @@ def test_compatible_update_conserves_energy_on_two_threads():
     assert abs(_imbalance("noh", 2, 400, "engine.threads=2", "time.t_end=0.2")) < 1e-12
 
 
-@pytest.mark.parametrize("nu", [1, 2])
+@pytest.mark.parametrize("nu", [pytest.param(1, marks=CYLINDER_COMPATIBLE), 2])
 def test_a_fixed_curvilinear_wall_exchanges_a_little_energy(nu):
     """Mirror ghosts at a fixed curvilinear wall are not exactly neutral (K(r_i, 2x - r_k) is not
     K(r_k, 2x - r_i)); the compatible update shows it (measured 3.9e-10 and 3.4e-11 of the energy,

@@ -13,9 +13,9 @@ it:
   limit, so that every chunk is active at every substep) against the global
   leapfrog with that step: bit for bit.
 
-The default run takes the cases of the default kernel (on block steps in a
-cylinder or sphere only with Omang's formulation); the rest run with
-``-m slow`` (see :func:`_by_default`).
+The default run takes the cases of the default kernel (on block steps
+planar, or in a sphere with Omang's formulation); the rest run with ``-m
+slow`` (see :func:`_by_default`).
 """
 
 from __future__ import annotations
@@ -65,12 +65,13 @@ DEFAULT_KERNEL = sph1d.default_config("custom").sph.kernel
 
 def _by_default(stepper, nu, kernel, formulation) -> bool:
     """Whether a case runs on ``stepper`` by default (the rest with -m slow): the default kernel, and on block
-    steps in a cylinder or sphere only with the formulation of the default schemes (Omang's; every planar
-    pair is classical).  Each kernel, geometry and formulation is a variant of the loops to compile
-    (sph.variants), up to two minutes each here; the other kernels take the paths of the default one
-    through the loops but for the cubic spline's vectorised averaged pairs."""
+    steps planar or in a sphere with the formulation of the default schemes (Omang's; every planar pair is
+    classical).  Each kernel, geometry and formulation is a variant of the loops to compile (sph.variants),
+    up to two minutes each here; the other kernels take the paths of the default one through the loops but
+    for the cubic spline's vectorised averaged pairs, and the cylinder's block steps are the sphere's with
+    the ring kernel (the default problem on block steps, the point explosion, is spherical)."""
     if stepper is BlockStepper:
-        return kernel == DEFAULT_KERNEL and (nu == 0 or formulation == "omang")
+        return kernel == DEFAULT_KERNEL and (nu == 0 or (nu == 2 and formulation == "omang"))
     return kernel == DEFAULT_KERNEL
 
 

@@ -9,9 +9,13 @@ from sph1d.config import to_toml
 from sph1d.problems import PROBLEMS
 
 CASES = [(name, nu) for name, module in PROBLEMS.items() for nu in module.GEOMETRIES]
+#: the block-stepped point explosion in a cylinder, with -m slow: it alone would compile the cylinder's block
+#: steps for the default run (37 s on a 2 GHz core); tests/test_block_steps.py runs them there with -m slow too
+RUNS = [pytest.param(name, nu, marks=pytest.mark.slow) if (name, nu) == ("sedov", 1) else (name, nu)
+        for name, nu in CASES]
 
 
-@pytest.mark.parametrize("name,nu", CASES)
+@pytest.mark.parametrize("name,nu", RUNS)
 def test_problem_runs_a_few_steps(name, nu):
     config = sph1d.load_config(name, nu=nu, overrides=["problem.compare=none"])
     config.particles.n = max(20, config.particles.n // 50)

@@ -26,11 +26,10 @@ PAPER, OMANG = "sph.formulation=paper", "sph.formulation=omang"
 
 #: family: its runs as (problem, nu, overrides); handed out in this order, so that the sphere's pair terms
 #: (in its first family) are compiled before its other families need them, and so that on two processes the
-#: longest family (the cylinder, 200-250 s) starts at once (after the planar family, it ended the warm-up at 372 s)
+#: two longest families (the sphere and the cylinder) start at once
 FAMILIES = {
     "sphere": [("sod", 2, [OMANG]), ("sod", 2, [OMANG, COMPATIBLE])],
-    "cylinder": [("sod", 1, [OMANG]), ("sod", 1, [OMANG, COMPATIBLE]), ("sod", 1, [PAPER]), ("sod", 1, [PAPER, PLAIN]),
-                 ("sod", 1, [OMANG, BLOCK])],
+    "cylinder": [("sod", 1, [OMANG]), ("sod", 1, [PAPER]), ("sod", 1, [PAPER, PLAIN])],
     "planar": [("sod", 0, []), ("sod", 0, [COMPATIBLE]), ("sod", 0, [PLAIN]), ("sod", 0, [BLOCK]),
                ("sod", 0, [THREADS])],
     "sphere with the paper's formulation": [("sod", 2, [PAPER]), ("sod", 2, [PAPER, PLAIN])],
