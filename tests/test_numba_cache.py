@@ -1,4 +1,5 @@
-"""The numba cache directory is keyed by the version and by every source file."""
+"""The numba cache directory is keyed by the version and by every source file; numba compiles with the cycle
+collector made rare."""
 
 import shutil
 
@@ -126,3 +127,29 @@ def test_cache_info_and_clear_say_where_and_empty_both_caches(tmp_path, monkeypa
     assert (tmp_path / "numba" / "unrelated.txt").exists()
     main(["cache", "info"])
     assert capsys.readouterr().out.count("0 entries, 0 files") == 2
+
+
+def test_the_cycle_collector_runs_rarely_while_numba_compiles_and_as_before_after():
+    import gc
+
+    from numba import njit
+    from numba.core import event
+
+    seen = []
+
+    class Probe(event.Listener):  # registered after sph1d's listener, so it sees what that one set
+        def on_start(self, ev):
+            seen.append(gc.get_threshold())
+
+        def on_end(self, ev):
+            seen.append(gc.get_threshold())
+
+    before = gc.get_threshold()
+    probe = Probe()
+    event.register("numba:compile", probe)
+    try:
+        njit(lambda x: x + 1)(1)  # a new function: compiled here
+    finally:
+        event.unregister("numba:compile", probe)
+    assert seen[0] == jit_cache.COMPILING_THRESHOLDS != before
+    assert seen[-1] == before == gc.get_threshold()

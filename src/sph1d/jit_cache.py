@@ -20,7 +20,8 @@ An index or data file there that cannot be read (truncated by a full disk
 or a killed process, garbage) would make numba raise on every later run;
 sph1d removes it with a warning and numba compiles the function again
 (:func:`discard_corrupt_entries`, installed by :func:`configure` for when
-numba's cache module is loaded).
+numba's cache module is loaded).  From then on Python's cycle collector
+also runs rarely while numba compiles (:func:`collect_rarely_while_compiling`).
 
 This module is imported by ``sph1d/__init__.py`` before any compiled module.
 It does not import numba: if numba is not loaded yet it sets
@@ -30,6 +31,7 @@ recognise it as configured), else it sets ``numba.config.CACHE_DIR``.
 
 from __future__ import annotations
 
+import gc
 import hashlib
 import importlib.abc
 import importlib.util
@@ -161,6 +163,46 @@ def discard_corrupt_entries(caching) -> None:
     files._discards_corrupt_entries = True
 
 
+#: the cycle collector's thresholds while numba compiles (Python's defaults: 700, 10, 10)
+COMPILING_THRESHOLDS = (100_000, 50, 100)
+
+_collecting_rarely = False
+
+
+def collect_rarely_while_compiling() -> None:
+    """While numba compiles, Python's cycle collector runs rarely (:data:`COMPILING_THRESHOLDS`).
+
+    numba's compiler makes many objects that live until it ends; with the
+    default thresholds the collector walked them again and again: a first
+    compile of the sphere's loops took 72 s, and 62 s with these (docs/speed.md
+    section 4).  A listener of numba's ``numba:compile`` events raises the
+    thresholds at the start of the outermost compile and puts back the ones
+    it found at its end (compiles nest, one thread at a time: numba holds its
+    compiler lock).  Installed once, with numba's cache module.
+    """
+    global _collecting_rarely
+    if _collecting_rarely:
+        return
+    from numba.core import event
+
+    class RareCollection(event.Listener):
+        depth, saved = 0, None
+
+        def on_start(self, ev):
+            self.depth += 1
+            if self.depth == 1:
+                self.saved = gc.get_threshold()
+                gc.set_threshold(*COMPILING_THRESHOLDS)
+
+        def on_end(self, ev):
+            self.depth -= 1
+            if self.depth == 0:
+                gc.set_threshold(*self.saved)
+
+    event.register("numba:compile", RareCollection())
+    _collecting_rarely = True
+
+
 def _discard(path: str, err: Exception) -> None:
     log.warning("numba cache: %s cannot be read (%s: %s); discarded, compiling again", path, type(err).__name__, err)
     try:
@@ -186,14 +228,17 @@ class _WhenNumbaCachingLoads(importlib.abc.MetaPathFinder):
             def exec_module(module):
                 run(module)
                 discard_corrupt_entries(module)
+                collect_rarely_while_compiling()
 
             spec.loader.exec_module = exec_module
         return spec
 
 
 def guard_loads() -> None:
-    """Install :func:`discard_corrupt_entries` now if numba's cache module is loaded, else when it loads."""
+    """Install :func:`discard_corrupt_entries` and :func:`collect_rarely_while_compiling` now if numba's cache
+    module is loaded, else when it loads."""
     if _WhenNumbaCachingLoads.NAME in sys.modules:
         discard_corrupt_entries(sys.modules[_WhenNumbaCachingLoads.NAME])
+        collect_rarely_while_compiling()
     elif not any(isinstance(finder, _WhenNumbaCachingLoads) for finder in sys.meta_path):
         sys.meta_path.insert(0, _WhenNumbaCachingLoads())
