@@ -57,8 +57,11 @@ def test_block_steps_agree_with_the_global_step_on_sod(nu, overrides, bound):
     assert np.all(np.diff(block.final.r) > 0)
 
 
-@pytest.mark.parametrize("nu,overrides", [(0, []), (0, ["particles.spacing=equal-mass"]),
-                                         pytest.param(1, [], marks=pytest.mark.slow), (2, [])])  # (slow: the cylinder's block steps, for it alone)
+@pytest.mark.parametrize("nu,overrides", [
+    (0, []), (0, ["particles.spacing=equal-mass"]),
+    pytest.param(1, [], marks=pytest.mark.slow),  # (slow: it alone would compile the cylinder's block steps)
+    (2, []),
+])
 def test_block_steps_keep_total_energy_at_least_as_well_on_sod(nu, overrides):
     """Measured imbalances (global, block): -1.4e-6, -6.5e-7; -1.9e-6, -7.1e-7; -3.5e-6, -1.6e-6; -4.2e-6, -1.6e-6."""
     (glob, _), (block, _) = _both("sod", nu, 400 if nu == 0 else 300, *overrides)

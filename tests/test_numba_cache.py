@@ -151,5 +151,5 @@ def test_the_cycle_collector_runs_rarely_while_numba_compiles_and_as_before_afte
         njit(lambda x: x + 1)(1)  # a new function: compiled here
     finally:
         event.unregister("numba:compile", probe)
-    assert seen[0] == jit_cache.COMPILING_THRESHOLDS != before
+    assert seen[0] == jit_cache.RARE_COLLECTION != before
     assert seen[-1] == before == gc.get_threshold()

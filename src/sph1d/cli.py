@@ -28,7 +28,7 @@ import sys
 import time
 from pathlib import Path
 
-from sph1d.jit_cache import nothing_compiled
+from sph1d.jit_cache import RARE_COLLECTION, nothing_compiled
 from sph1d._version import __version__
 from sph1d import names, schemes
 from sph1d.config import SCHEME_FIELDS, ConfigError, to_toml
@@ -217,7 +217,7 @@ def command() -> None:
     --no-plot`` (docs/speed.md section 4).  :func:`main` leaves the collector
     as it is: the tests call it in their own process.
     """
-    gc.set_threshold(100_000, 50, 100)
+    gc.set_threshold(*RARE_COLLECTION)
     code = main()
     gc.freeze()
     sys.exit(code)

@@ -163,14 +163,15 @@ def discard_corrupt_entries(caching) -> None:
     files._discards_corrupt_entries = True
 
 
-#: the cycle collector's thresholds while numba compiles (Python's defaults: 700, 10, 10)
-COMPILING_THRESHOLDS = (100_000, 50, 100)
+#: the cycle collector's thresholds where it is to run rarely: while numba compiles, and in the ``sph1d``
+#: command (Python's defaults: 700, 10, 10)
+RARE_COLLECTION = (100_000, 50, 100)
 
 _collecting_rarely = False
 
 
 def collect_rarely_while_compiling() -> None:
-    """While numba compiles, Python's cycle collector runs rarely (:data:`COMPILING_THRESHOLDS`).
+    """While numba compiles, Python's cycle collector runs rarely (:data:`RARE_COLLECTION`).
 
     numba's compiler makes many objects that live until it ends; with the
     default thresholds the collector walked them again and again: a first
@@ -192,7 +193,7 @@ def collect_rarely_while_compiling() -> None:
             self.depth += 1
             if self.depth == 1:
                 self.saved = gc.get_threshold()
-                gc.set_threshold(*COMPILING_THRESHOLDS)
+                gc.set_threshold(*RARE_COLLECTION)
 
         def on_end(self, ev):
             self.depth -= 1
