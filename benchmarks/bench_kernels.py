@@ -73,29 +73,52 @@ print(json.dumps(result))
 """
 
 PAIRS = r"""
-import json, sys, time
+import inspect, json, sys, time
 import numpy as np
 from numba import njit
 import sph1d
-from sph1d.sph import layout, tiles, variants
+from sph1d.sph import layout, neighbours, tiles, variants
+from sph1d.sph.averaged import shell_kernel
+from sph1d.sph.kernels import CUBIC
 def scheme(problem):
     config = sph1d.load_config(problem, n=200, overrides=["problem.compare=none", "engine.threads=1"])
     return layout.Scheme(*sph1d.Simulation(config).scheme.record)
 sphere, planar = scheme("sedov"), scheme("sod")
 classical_planar = variants.specialised(tiles._classical_offset, variants.loop_constants(planar))
 classical_sphere = variants.specialised(tiles._classical_offset, variants.loop_constants(sphere))
+# trees from 2026-12-18 on keep the sphere's kernels from the density to the rates (K)
+KEPT = "K" in inspect.signature(tiles._averaged_offset.py_func).parameters
+if KEPT:
+    @njit(error_model="numpy")
+    def shell(X, Q, K, spans, lo, hi, P):
+        tiles._averaged_offset(X, Q, K, 0, lo, hi, 1, P, False, False)
+    @njit(error_model="numpy")
+    def shell_xsph(X, Q, K, spans, lo, hi, P):
+        tiles._averaged_offset(X, Q, K, 0, lo, hi, 1, P, False, True)
+    @njit(error_model="numpy")
+    def density(X, rho, K, spans, lo, hi, P):
+        tiles._averaged_density_tile(X, rho, K, spans, 0, lo, hi, 4)
+else:
+    @njit(error_model="numpy")
+    def shell(X, Q, K, spans, lo, hi, P):
+        tiles._averaged_offset(X, Q, 0, lo, hi, 1, P, False, False)
+    @njit(error_model="numpy")
+    def shell_xsph(X, Q, K, spans, lo, hi, P):
+        tiles._averaged_offset(X, Q, 0, lo, hi, 1, P, False, True)
+    @njit(error_model="numpy")
+    def density(X, rho, K, spans, lo, hi, P):
+        tiles._averaged_density_tile(X, rho, spans, 0, lo, hi, 4)
 @njit(error_model="numpy")
-def shell(X, Q, lo, hi, P):
-    tiles._averaged_offset(X, Q, 0, lo, hi, 1, P, False, False)
-@njit(error_model="numpy")
-def shell_xsph(X, Q, lo, hi, P):
-    tiles._averaged_offset(X, Q, 0, lo, hi, 1, P, False, True)
-@njit(error_model="numpy")
-def classical_0(X, Q, lo, hi, P):
+def classical_0(X, Q, K, spans, lo, hi, P):
     classical_planar(X, Q, 0, lo, hi, 1, P, 0, True)
 @njit(error_model="numpy")
-def classical_2(X, Q, lo, hi, P):
+def classical_2(X, Q, K, spans, lo, hi, P):
     classical_sphere(X, Q, 0, lo, hi, 1, P, 2, False)
+@njit(error_model="numpy")
+def keep(X, K, kept, lo, hi):  # the kernels of the pairs (i, i + 1), as the density keeps them
+    for i in range(lo, hi):
+        K[0, kept + 1, i], K[1, kept + 1, i], K[2, kept + 1, i] = shell_kernel(
+            CUBIC, X[layout.XR, i], X[layout.XR, i + 1], 0.5 * (X[layout.XH, i] + X[layout.XH, i + 1]))
 n = 4000
 r = np.linspace(0.1, 1.0, n + 64)
 X = np.zeros((layout.NX, r.size))
@@ -104,16 +127,28 @@ X[layout.XC], X[layout.XRHO], X[layout.XP], X[layout.XA], X[layout.XE] = 1.0, 1.
 X[layout.XM], X[layout.XMU], X[layout.XRNU] = 1e-4, 1e-4, r * r
 X[layout.XW] = X[layout.XRNU] * X[layout.XU]
 Q = np.zeros((len(layout.RATE_ROWS), r.size))
+kept = getattr(tiles, "KEPT_OFFSETS", 0)
+K = np.zeros((3, 2 * kept + 1, r.size))
+if KEPT:
+    keep(X, K, kept, 10, 10 + n)
+reach = np.zeros(r.size, dtype=np.int64)
+neighbours.own_reach(X, reach, 0, r.size, 0, r.size, r.size)
+spans = np.zeros((2, 9), dtype=np.int64)
+neighbours.spans(X, reach, 10, 10 + n, 4, r.size, spans)
+pairs_per_particle = sum(int(spans[1, k] - spans[0, k]) for k in range(9)) / n
 result = {}
-for name, loop, P in (("shell", shell, sphere), ("shell + xsph", shell_xsph, sphere),
-                      ("classical planar + xsph", classical_0, planar), ("classical sphere", classical_2, sphere)):
-    loop(X, Q, 10, 10 + n, P)
+for name, loop, P, per in (("shell", shell, sphere, 1.0), ("shell + xsph", shell_xsph, sphere, 1.0),
+                           ("shell density, all offsets", density, sphere, pairs_per_particle),
+                           ("classical planar + xsph", classical_0, planar, 1.0),
+                           ("classical sphere", classical_2, sphere, 1.0)):
+    out = Q[0] if loop is density else Q
+    loop(X, out, K, spans, 10, 10 + n, P)
     best = float("inf")
     for _ in range(20):
         start = time.perf_counter()
-        loop(X, Q, 10, 10 + n, P)
+        loop(X, out, K, spans, 10, 10 + n, P)
         best = min(best, time.perf_counter() - start)
-    result[name] = 1e9 * best / n
+    result[name] = 1e9 * best / (n * per)
 print(json.dumps(result))
 """
 
@@ -185,12 +220,12 @@ def main() -> None:
                 for label, ns in times.items():
                     print(f"{average:<7} {kernel:<12} {ns:>8.1f}{versus(times, label)}", flush=True)
         print()
-        print(f"{'rates loop':<24} {'ns/pair':>8}" + ("  tree" if len(trees) > 1 else ""))
+        print(f"{'pair loop':<28} {'ns/pair':>8}" + ("  tree" if len(trees) > 1 else ""))
         rows = measure(PAIRS, {}, args.repeat, trees)
         for loop in next(iter(rows.values())):
             times = {label: row[loop] for label, row in rows.items()}
             for label, ns in times.items():
-                print(f"{loop:<24} {ns:>8.1f}{versus(times, label)}", flush=True)
+                print(f"{loop:<28} {ns:>8.1f}{versus(times, label)}", flush=True)
         print()
         print(f"{'problem':<7} {'kernel':<12} {'N':>6} {'steps':>5} {'steps/s':>8} {'us/step':>8}"
               + ("  tree" if len(trees) > 1 else ""))

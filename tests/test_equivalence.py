@@ -33,6 +33,7 @@ from sph1d.config import ConfigError
 from sph1d.engine.scheme import SPHScheme
 from sph1d.engine.steppers import BlockStepper, FusedStepper, PlainStepper
 from sph1d.model.setup import physical_setup
+from sph1d.sph import tiles
 
 FIELDS = ("r", "u", "e", "rho", "p", "c", "h")
 RATES = ("du", "de", "drift", "vsig", "compression")
@@ -269,3 +270,26 @@ def test_a_failing_fused_step_reports_like_the_plain_path():
             sph1d.run(config)
         messages[path] = str(info.value)
     assert messages["plain"] == messages["fused"]
+
+
+@pytest.mark.parametrize("h_factor,kept", [(2.0, True), (3.6, False)])
+def test_the_spheres_averaged_pairs_keep_their_kernels_where_the_reach_is_short(h_factor, kept):
+    """In a sphere with Omang's formulation and the cubic spline the tiles keep each pair's kernel from the
+    density to the rates, for offsets up to ``tiles.KEPT_OFFSETS`` (h = 2 spacings reach 4); a particle that
+    reaches farther (h = 3.6 spacings: 7) has its tile summed by the gather loops.  Both give the plain
+    path's numbers to the bit."""
+    overrides = ["problem.compare=none", "engine.threads=1", "time.stepping=global", f"sph.h_factor={h_factor}"]
+    runs = {}
+    for path in ("plain", "fused"):
+        simulation = sph1d.Simulation(sph1d.load_config("sod", nu=2, n=300, overrides=[*overrides,
+                                                                                        f"engine.path={path}"]))
+        state, rates, stepper = simulation.state, simulation.rates, simulation.stepper
+        for _ in range(STEPS):
+            state, rates, _, _ = stepper.step(state, rates, stepper.time_step(state, rates).dt)
+        runs[path] = (state, stepper)
+    _same(runs["plain"][0], runs["fused"][0], "fused")
+    state, fused = runs["fused"]
+    assert fused._work.K.shape[2] == state.n  # room kept for the kernels
+    reach = max(k for k in range(1, 12)
+                if np.any(np.abs(state.r[k:] - state.r[:-k]) < (state.h[k:] + state.h[:-k])))
+    assert (reach <= tiles.KEPT_OFFSETS) == kept, reach

@@ -157,10 +157,12 @@ def test_shell_kernel_matches_adaptive_quadrature(name):
 
 @pytest.mark.parametrize("name", list(KERNELS))
 def test_shell_kernel_is_symmetric_bit_for_bit(name):
-    """K(r, r') and K(r', r) are the same number (the pair terms conserve energy to round-off), the
-    derivatives swapped."""
+    """K(r, r') and K(r', r) are the same number (the pair terms conserve energy to round-off, and the tiles
+    compute a pair's kernel once for both particles), the derivatives swapped; also where both radii are
+    within the axis limit (r, r' < 1e-6 h)."""
     kind = KERNELS.code(name)
-    for r, rp, h in _grid():
+    both_tiny = [(3e-7, 5e-8, 1.0), (0.0, 4e-7, 0.5), (2e-9, 1e-9, 3e-3)]
+    for r, rp, h in _grid() + both_tiny:
         k, k_r, k_rp = shell_kernel(kind, r, rp, h)
         assert (k, k_rp, k_r) == shell_kernel(kind, rp, r, h)
 

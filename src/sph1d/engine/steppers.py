@@ -54,6 +54,7 @@ from sph1d.sph.layout import (
     RATE_ROWS, RING, SM, SR, STATE_ROWS, SUBSTEPS, SUSPECT, TOTAL_LEFT, TOTAL_RIGHT, UPDATES, WALL_TOO_CLOSE,
     WORK_LEFT, WORK_RIGHT, BATCH_TOTALS,
 )
+from sph1d.sph.tiles import keeps_kernels
 from sph1d.sph.variants import loop_constants
 from sph1d.state import ParticleState
 
@@ -246,7 +247,8 @@ class FusedStepper(GlobalStepper):
         self._Q = [np.zeros((len(RATE_ROWS), n)), np.zeros((len(RATE_ROWS), n))]
         self._zeros = np.zeros(n)  # drho: zero under summation density
         self._compatible = scheme.record.energy == names.ENERGIES.code("compatible")
-        self._work = fused.fused_work(n, 64, 8 if self._compatible else -1)
+        self._kernels = keeps_kernels(scheme.record._replace(vector=bool(vector)))
+        self._work = fused.fused_work(n, 64, 8 if self._compatible else -1, self._kernels)
         self._limit = None
 
     @property
@@ -321,7 +323,7 @@ class FusedStepper(GlobalStepper):
             report = self._work.report
             ghosts = int(max(report[GHOSTS_LEFT], report[GHOSTS_RIGHT]) * 1.5) + 16
             offsets = int(report[OFFSETS_NEEDED] * 1.5) + 4 if self._compatible else -1
-            self._work = fused.fused_work(state.n, ghosts, offsets)
+            self._work = fused.fused_work(state.n, ghosts, offsets, self._kernels)
         if status == WALL_TOO_CLOSE:
             raise _wall_too_close(scheme, t)
         report = self._work.report
@@ -367,7 +369,7 @@ class BlockStepper:
         # with threads, the chunks' densities and rates side by side
         self._functions = _CompiledOnDemand(lambda parallel: substeps.block_steps(constants, parallel))
         self._substep, self._run = self._functions[self.threads > 1]  # compiled now, not in the first step
-        self.work = substeps.block_work(n, self.chunk, 64)
+        self.work = substeps.block_work(n, self.chunk, 64, keeps_kernels(scheme.record._replace(vector=self.vector)))
         self.ring = 1
 
     @property

@@ -146,15 +146,17 @@ def shell_kernel(kind, r, rp, h):
     (Omang, Børve & Trulsen 2006, spherical case); see the module docstring.
     Written without branches (every case computed, the right one selected,
     the pieces outside the integration range adding exact zeros) so that the
-    pair loops that inline it become SIMD code.
+    pair loops that inline it become SIMD code.  Symmetric to the bit:
+    K(r', r) is K(r, r') with the two derivatives swapped, so that a pair's
+    kernel can be computed once for both particles (:mod:`sph1d.sph.tiles`).
     """
     d = abs(r - rp)
     four_pi = 4.0 * math.pi
     sigma3 = SIGMA[kind, 2]
-    tiny_r = r < TINY * h
-    tiny = tiny_r or rp < TINY * h
+    tiny = min(r, rp) < TINY * h
+    tiny_r = tiny and r <= rp  # (the smaller of two tiny radii: K(r, r') and K(r', r) are the same numbers)
     # the limit r -> 0 (or r' -> 0): the shell collapses to a point at distance r' (or r)
-    far = rp if tiny_r else r
+    far = max(r, rp)
     h3 = power(h, 3)
     f_far, df_far = shape(kind, 3, far / h)
     value_t = four_pi * (sigma3 * f_far / h3)  # 4 pi W_3D(far), 4 pi dW_3D/ds(far)

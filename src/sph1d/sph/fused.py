@@ -47,7 +47,7 @@ from sph1d.sph.layout import (
 )
 from sph1d.sph.neighbours import offsets_needed, own_reach, spans
 from sph1d.sph.physics import checks, limits, spacing_h, through_centre
-from sph1d.sph.tiles import COMPATIBLE, SPAN_OFFSETS, TILE, tile_density, tile_rates
+from sph1d.sph.tiles import COMPATIBLE, SPAN_OFFSETS, TILE, kept_kernels, tile_density, tile_rates
 from sph1d.sph.variants import ENERGY, NU, specialised
 
 EULER = INTEGRATORS.code("euler")
@@ -73,11 +73,13 @@ class FusedWork(NamedTuple):
     report: np.ndarray  # (STEP_REPORT,): what the step reports (slots of sph.layout)
     C: np.ndarray  # (2 K + 1, n): the compatible update's c_ij at offsets -K..K ((1, 0) without it)
     D: np.ndarray  # (2, width of X): the compatible update's velocity shift and acceleration
+    K: np.ndarray  # (3, 2 KEPT_OFFSETS + 1, n): the sphere's averaged kernels, kept from density to rates
 
 
-def fused_work(n: int, ghosts: int, offsets: int = -1) -> FusedWork:
+def fused_work(n: int, ghosts: int, offsets: int = -1, kernels: bool = False) -> FusedWork:
     """Scratch arrays for n particles with room for ``ghosts`` ghosts at each end and, with the compatible
-    energy update, for the c_ij of ``offsets`` neighbours on each side (-1: without it)."""
+    energy update, for the c_ij of ``offsets`` neighbours on each side (-1: without it); with ``kernels``
+    (:func:`sph1d.sph.tiles.keeps_kernels`), room for the averaged kernels of the pairs."""
     width = n + 2 * ghosts
     tiles = width // TILE + 2
     keep = offsets >= 0
@@ -86,6 +88,7 @@ def fused_work(n: int, ghosts: int, offsets: int = -1) -> FusedWork:
         spans=np.zeros((n // TILE + 1, 2, 2 * SPAN_OFFSETS + 1), dtype=np.int64),
         tiles=np.zeros((11, tiles)), tile_ints=np.zeros((8, tiles), dtype=np.int64), report=np.zeros(STEP_REPORT),
         C=np.zeros((2 * offsets + 1, n) if keep else (1, 0)), D=np.zeros((2, width if keep else 0)),
+        K=kept_kernels(n, kernels),
     )
 
 
@@ -320,7 +323,7 @@ def _fused_step(S0, Q0, S1, Q1, work, scheme, ends_now, eos_params, dt):
         lo = t * TILE
         hi = min(n, (t + 1) * TILE)
         tile_spans = _tile_spans(spans_kept, t, X, reach, n_left + lo, n_left + hi, tile_ints[OFFSETS, t], nx)
-        tile_density(X, S1[SRHO], tile_spans, nx, n_left, lo, hi, tile_ints[OFFSETS, t], P)
+        tile_density(X, S1[SRHO], W.K, tile_spans, nx, n_left, lo, hi, tile_ints[OFFSETS, t], P)
         eos_rows(P, eos_params, S1, lo, hi)
         fill_fields(X, S1, n_left, lo, hi)
     fill_ghosts(X, S1, n_left, n_right, P, ends)
@@ -333,7 +336,7 @@ def _fused_step(S0, Q0, S1, Q1, work, scheme, ends_now, eos_params, dt):
             tile_spans = spans_kept[t]
         else:
             tile_spans = _tile_spans(spans_kept, t, X, reach, n_left + lo, n_left + hi, k_max, nx)
-        pl, pr = tile_rates(X, Q1, C, tile_spans, nx, n_left, n_left + n, lo, hi, k_max, P)
+        pl, pr = tile_rates(X, Q1, C, W.K, tile_spans, nx, n_left, n_left + n, lo, hi, k_max, P)
         tiles[TILE_POWER_LEFT, t] = pl
         tiles[TILE_POWER_RIGHT, t] = pr
     if ENERGY == COMPATIBLE:  # the two gathers over every pair's c_ij

@@ -61,7 +61,7 @@ from sph1d.sph.layout import (
 )
 from sph1d.sph.neighbours import offsets_needed, own_reach, spans
 from sph1d.sph.physics import checks, limits, through_centre
-from sph1d.sph.tiles import tile_density, tile_rates
+from sph1d.sph.tiles import kept_kernels, tile_density, tile_rates
 from sph1d.sph.variants import NU, specialised
 
 CHUNK = 256  # particles per chunk by default (fewer: more chunk edges, where the energy error arises)
@@ -88,10 +88,12 @@ class BlockWork(NamedTuple):
     marks: np.ndarray  # (chunks,) int: the active chunks and their rings
     report: np.ndarray  # (SUBSTEP_REPORT,): what a substep reports (slots of sph.layout)
     pairs: np.ndarray  # (1, 0): no c_ij kept (the compatible energy update is not in the block steps)
+    K: np.ndarray  # (3, 2 KEPT_OFFSETS + 1, n): the sphere's averaged kernels, kept from density to rates
 
 
-def block_work(n: int, chunk: int, ghosts: int) -> BlockWork:
-    """The arrays of the block steps of n particles in chunks of ``chunk``, with room for ``ghosts`` ghosts."""
+def block_work(n: int, chunk: int, ghosts: int, kernels: bool = False) -> BlockWork:
+    """The arrays of the block steps of n particles in chunks of ``chunk``, with room for ``ghosts`` ghosts
+    and, with ``kernels`` (:func:`sph1d.sph.tiles.keeps_kernels`), for the averaged kernels of the pairs."""
     nc = (n + chunk - 1) // chunk
     width = n + 2 * ghosts
     return BlockWork(
@@ -99,6 +101,7 @@ def block_work(n: int, chunk: int, ghosts: int) -> BlockWork:
         C=np.zeros((4, nc), dtype=np.int64), E=np.zeros((8, n)), QN=np.zeros((len(RATE_ROWS), n)),
         X=np.zeros((NX, width)), reach=np.zeros(width, dtype=np.int64), levels=np.zeros(nc, dtype=np.int64),
         marks=np.zeros(nc, dtype=np.int64), report=np.zeros(SUBSTEP_REPORT), pairs=np.zeros((1, 0)),
+        K=kept_kernels(n, kernels),
     )
 
 
@@ -449,7 +452,7 @@ def _chunk_density(W, P, eos_params, c, lo, hi, g, n_left, nx):
     """Summation density, EOS and the fields in X of particles lo..hi-1 of chunk c (writes only their entries)."""
     n = W.S.shape[1]
     chunk_spans, k_max = _chunk_spans(W, c, lo, hi, g, n, P.chunk, n_left, nx)
-    tile_density(W.X, W.E[SRHO], chunk_spans, nx, n_left, lo, hi, k_max, P)
+    tile_density(W.X, W.E[SRHO], W.K, chunk_spans, nx, n_left, lo, hi, k_max, P)
     eos_rows(P, eos_params, W.E, lo, hi)
     fill_fields(W.X, W.E, n_left, lo, hi)
 
@@ -466,7 +469,7 @@ def _chunk_close(W, P, eos_params, p, c, lo, hi, g, n_left, nx, dtick, into):
     S, Q, H, C, E, QN = W.S, W.Q, W.H, W.C, W.E, W.QN
     n = S.shape[1]
     chunk_spans, k_max = _chunk_spans(W, c, lo, hi, g, n, P.chunk, n_left, nx)
-    tile_rates(W.X, QN, W.pairs, chunk_spans, nx, n_left, n_left + n, lo, hi, k_max, P)
+    tile_rates(W.X, QN, W.pairs, W.K, chunk_spans, nx, n_left, n_left + n, lo, hi, k_max, P)
     half = 0.5 * ((C[CT1, c] - C[CT0, c]) * dtick)
     work_left = 0.0
     work_right = 0.0

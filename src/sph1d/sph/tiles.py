@@ -23,6 +23,7 @@ physics is that of :func:`sph1d.sph.physics.pair_terms` and
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit, uint64
 
 from sph1d.sph.gather import COMPATIBLE, density_row, ghost_power, rates_row
@@ -37,6 +38,8 @@ from sph1d.sph.variants import ENERGY, FORMULATION, KERNEL, NU, VECTOR
 
 TILE = 512  # real particles per tile of the loops (the unit of work of a thread)
 SPAN_OFFSETS = 16  # offsets whose spans a tile keeps from the density to the rates
+KEPT_OFFSETS = 6  # offsets whose averaged kernels a tile keeps from the density to the rates (a farther
+# reach is summed by the gather loops: docs/speed.md §3 measures how often)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -63,8 +66,9 @@ def _classical_offset(X, Q, first, lo, hi, k, P, nu, xsph_on):
 
 
 @njit(cache=True, error_model="numpy")
-def _averaged_offset(X, Q, first, lo, hi, k, P, same, xsph_on):
-    """Like :func:`_classical_offset` for the sphere's averaged-kernel pairs (cubic spline, inlined here).
+def _averaged_offset(X, Q, K, first, lo, hi, k, P, same, xsph_on):
+    """Like :func:`_classical_offset` for the sphere's averaged-kernel pairs, with the kernels that the
+    density kept in K (:func:`_averaged_density_tile`).
 
     ``same`` (a literal): k = 0, the self pair of each shell.  A call, not inlined: numba compiles one
     copy per pair of literal flags, each typed on its own, which takes 2/3 of the time that typing the
@@ -73,13 +77,14 @@ def _averaged_offset(X, Q, first, lo, hi, k, P, same, xsph_on):
     i0 = uint64(lo)
     j0 = uint64(lo + k)
     o0 = uint64(lo - first)
+    row = (K.shape[1] - 1) // 2 + k
     for t in range(uint64(hi - lo)):
         i = i0 + t
         j = j0 + t
         o = o0 + t
         p = load_pair(X, i, j, 2)
-        kval, k_i, k_j = shell_kernel(CUBIC, p.ri, p.rj, pair_h(p.hi, p.hj))
-        near, t_rho, t_u, t_e, t_x, v, s, c = averaged_terms(p, P, Q[QV, o], same, 2, CUBIC, k_i, k_j)
+        near, t_rho, t_u, t_e, t_x, v, s, c = averaged_terms(p, P, Q[QV, o], same, 2, CUBIC, K[1, row, o],
+                                                             K[2, row, o])
         Q[QRHO, o] += t_rho if near else 0.0
         Q[QU, o] += t_u if near else 0.0
         Q[QE, o] += t_e if near else 0.0
@@ -123,8 +128,9 @@ def _classical_tile(X, Q, spans, first, a, b, k_max, P):
 
 
 @njit(cache=True, error_model="numpy")
-def _averaged_tile(X, Q, spans, first, a, b, k_max, P):
-    """Rates of the real particles a..b-1 with the sphere's averaged kernel (cubic), offset-major."""
+def _averaged_tile(X, Q, K, spans, first, a, b, k_max, P):
+    """Rates of the real particles a..b-1 with the sphere's averaged kernel (cubic), offset-major, from the
+    kernels that their density kept in K."""
     _clear_rates(X, Q, first, a, b, P)
     xsph_on = P.xsph != 0.0
     for k in range(-k_max, k_max + 1):
@@ -133,11 +139,11 @@ def _averaged_tile(X, Q, spans, first, a, b, k_max, P):
         if hi <= lo:
             continue
         if k == 0:  # (literal flags, as in _classical_tile)
-            _averaged_offset(X, Q, first, lo, hi, k, P, True, False)
+            _averaged_offset(X, Q, K, first, lo, hi, k, P, True, False)
         elif xsph_on:
-            _averaged_offset(X, Q, first, lo, hi, k, P, False, True)
+            _averaged_offset(X, Q, K, first, lo, hi, k, P, False, True)
         else:
-            _averaged_offset(X, Q, first, lo, hi, k, P, False, False)
+            _averaged_offset(X, Q, K, first, lo, hi, k, P, False, False)
 
 
 @njit(cache=True, error_model="numpy")
@@ -158,8 +164,59 @@ def _classical_density_tile(X, rho, spans, first, a, b, k_max):
 
 
 @njit(cache=True, error_model="numpy")
-def _averaged_density_tile(X, rho, spans, first, a, b, k_max):
-    """rho_i = sum_j m_j K(r_i, r_j; h_ij) with the sphere's averaged kernel (cubic, inlined), offset-major."""
+def _pair_kernels(X, B, jlo, jhi, k):
+    """B[:, j - jlo] = (K, dK/dr_j, dK/dr_j+k) of the sphere's averaged kernel (cubic, inlined) of the pairs
+    (j, j + k), j = jlo..jhi-1."""
+    j0 = uint64(jlo)
+    for t in range(uint64(jhi - jlo)):
+        i = j0 + t
+        j = i + uint64(k)
+        B[0, t], B[1, t], B[2, t] = shell_kernel(CUBIC, X[XR, i], X[XR, j], pair_h(X[XH, i], X[XH, j]))
+
+
+@njit(cache=True, error_model="numpy")
+def _keep_kernels(X, K, spans, first, a, b, k_max):
+    """K[:, KEPT + k, i - first] = (K, dK/dr_i, dK/dr_j) of the pairs (i, j = i + k) of the real particles
+    a..b-1 within the spans (KEPT = (rows of K - 1) / 2), each pair evaluated once.
+
+    The pair (i, i - k) of offset -k is the pair (j, j + k) of offset k seen from its other end, j = i - k:
+    the same kernel with the derivatives swapped (:func:`sph1d.sph.averaged.shell_kernel` is symmetric to
+    the bit), so one evaluation serves both particles.
+    """
+    kept = (K.shape[1] - 1) // 2
+    B = np.empty((3, b - a + k_max))
+    _pair_kernels(X, B, spans[0, k_max], spans[1, k_max], 0)
+    for i in range(spans[0, k_max], spans[1, k_max]):  # the self pairs
+        for q in range(3):
+            K[q, kept, i - first] = B[q, i - spans[0, k_max]]
+    for k in range(1, k_max + 1):
+        lo_p, hi_p = spans[0, k_max + k], spans[1, k_max + k]  # i whose pair (i, i + k) interacts
+        lo_m, hi_m = spans[0, k_max - k] - k, spans[1, k_max - k] - k  # j = i - k of the pairs (i, i - k)
+        if hi_p <= lo_p:
+            lo_p, hi_p = lo_m, lo_m
+        if hi_m <= lo_m:
+            lo_m, hi_m = lo_p, lo_p
+        jlo = min(lo_p, lo_m)
+        jhi = max(hi_p, hi_m)
+        if jhi <= jlo:
+            continue
+        _pair_kernels(X, B, jlo, jhi, k)
+        for i in range(lo_p, hi_p):
+            K[0, kept + k, i - first] = B[0, i - jlo]
+            K[1, kept + k, i - first] = B[1, i - jlo]
+            K[2, kept + k, i - first] = B[2, i - jlo]
+        for j in range(lo_m, hi_m):
+            K[0, kept - k, j + k - first] = B[0, j - jlo]
+            K[1, kept - k, j + k - first] = B[2, j - jlo]
+            K[2, kept - k, j + k - first] = B[1, j - jlo]
+
+
+@njit(cache=True, error_model="numpy")
+def _averaged_density_tile(X, rho, K, spans, first, a, b, k_max):
+    """rho_i = sum_j m_j K(r_i, r_j; h_ij) with the sphere's averaged kernel (cubic), offset-major; the
+    kernels of the tile's pairs are kept in K for its rates (:func:`_keep_kernels`)."""
+    _keep_kernels(X, K, spans, first, a, b, k_max)
+    kept = (K.shape[1] - 1) // 2
     for i in range(a, b):
         rho[i - first] = 0.0
     for k in range(-k_max, k_max + 1):
@@ -168,11 +225,31 @@ def _averaged_density_tile(X, rho, spans, first, a, b, k_max):
         i0 = uint64(lo)
         j0 = uint64(lo + k)
         o0 = uint64(lo - first)
+        row = kept + k
         for t in range(uint64(max(hi - lo, 0))):
             i = i0 + t
             j = j0 + t
-            ri, rj, hij = X[XR, i], X[XR, j], pair_h(X[XH, i], X[XH, j])
-            rho[o0 + t] += averaged_density_term(ri - rj, hij, X[XM, j], shell_kernel(CUBIC, ri, rj, hij)[0])
+            o = o0 + t
+            rho[o] += averaged_density_term(X[XR, i] - X[XR, j], pair_h(X[XH, i], X[XH, j]), X[XM, j], K[0, row, o])
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def has_room(K, k_max, b):
+    """True if K keeps the kernels of offsets up to k_max for the real particles up to b - 1."""
+    return 2 * k_max + 1 <= K.shape[1] and b <= K.shape[2]
+
+
+def kept_kernels(n: int, kernels: bool) -> np.ndarray:
+    """Room for the averaged kernels of the pairs of n particles up to KEPT_OFFSETS away ((3, 1, 0) if not
+    ``kernels``: then no tile has room, and the gather loops sum the averaged pairs)."""
+    return np.zeros((3, 2 * KEPT_OFFSETS + 1, n) if kernels else (3, 1, 0))
+
+
+def keeps_kernels(record) -> bool:
+    """True if the loops of a run (its :class:`~sph1d.sph.layout.Scheme`) keep the sphere's averaged kernels
+    from the density to the rates: the condition of the first branch of :func:`tile_density`."""
+    return (bool(record.vector) and record.nu == 2 and record.kernel == CUBIC and record.formulation == OMANG
+            and record.energy != COMPATIBLE)
 
 
 # Which pairs the tiles sum offset-major (SIMD code): the classical pairs (the paper's formulation, every planar
@@ -182,10 +259,15 @@ def _averaged_density_tile(X, rho, spans, first, a, b, k_max):
 
 
 @njit(cache=True, error_model="numpy")
-def tile_density(X, rho, spans, nx, first, a, b, k_max, P):
-    """Summation density of the real particles a..b-1 (real indices) into rho[a..b-1]."""
+def tile_density(X, rho, K, spans, nx, first, a, b, k_max, P):
+    """Summation density of the real particles a..b-1 (real indices) into rho[a..b-1]; the sphere's
+    averaged kernels of their pairs into K, if it has room for them (:func:`keeps_kernels`)."""
     if VECTOR and NU == 2 and KERNEL == CUBIC and FORMULATION == OMANG and ENERGY != COMPATIBLE:
-        _averaged_density_tile(X, rho, spans, first, first + a, first + b, k_max)
+        if has_room(K, k_max, b):
+            _averaged_density_tile(X, rho, K, spans, first, first + a, first + b, k_max)
+        else:  # the gather loop (the same sums)
+            for i in range(first + a, first + b):
+                rho[i - first] = density_row(X, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, True, P)
     elif VECTOR and not (NU > 0 and FORMULATION == OMANG) and ENERGY != COMPATIBLE:
         _classical_density_tile(X, rho, spans, first, first + a, first + b, k_max)
         if NU > 0:
@@ -200,16 +282,21 @@ def tile_density(X, rho, spans, nx, first, a, b, k_max, P):
 
 
 @njit(cache=True, error_model="numpy")
-def tile_rates(X, Q, C, spans, nx, first, last, a, b, k_max, P):
+def tile_rates(X, Q, C, K, spans, nx, first, last, a, b, k_max, P):
     """Rates of the real particles a..b-1 (real indices) into Q; returns their ghost power (left, right).
 
     The compatible energy update: also the pairs' c_ij into C (columns a..b-1, offsets up to k_max,
-    which C must have room for) and s_i into Q[QS].
+    which C must have room for) and s_i into Q[QS].  K: the kernels that :func:`tile_density` kept
+    for these particles, with the same spans.
     """
     if ENERGY == COMPATIBLE:
         C[:, a:b] = 0.0
     if VECTOR and NU == 2 and KERNEL == CUBIC and FORMULATION == OMANG and ENERGY != COMPATIBLE:
-        _averaged_tile(X, Q, spans, first, first + a, first + b, k_max, P)
+        if has_room(K, k_max, b):
+            _averaged_tile(X, Q, K, spans, first, first + a, first + b, k_max, P)
+        else:  # the gather loop (the same sums)
+            for i in range(first + a, first + b):
+                rates_row(X, Q, C, i - first, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, True, P)
     elif VECTOR and not (NU > 0 and FORMULATION == OMANG) and ENERGY != COMPATIBLE:
         _classical_tile(X, Q, spans, first, first + a, first + b, k_max, P)
         if NU > 0:
