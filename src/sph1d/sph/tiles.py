@@ -19,6 +19,13 @@ the cubic spline (the Omang formulation's default in a sphere).  Every
 other particle is summed by the gather loop over its window.  The per-pair
 physics is that of :func:`sph1d.sph.physics.pair_terms` and
 :func:`~sph1d.sph.physics.density_term`, inlined.
+
+The sphere's averaged kernel, a closed-form shell integral, costs more than
+the rest of its pair.  Positions and h do not change between a tile's
+density and its rates, so the density evaluates each pair's kernel once for
+both of its particles and keeps it in K, and the rates read it there
+(:func:`_keep_kernels`); a tile with an interacting pair more than
+``KEPT_OFFSETS`` apart in index is summed by the gather loops instead.
 """
 
 from __future__ import annotations
@@ -38,8 +45,8 @@ from sph1d.sph.variants import ENERGY, FORMULATION, KERNEL, NU, VECTOR
 
 TILE = 512  # real particles per tile of the loops (the unit of work of a thread)
 SPAN_OFFSETS = 16  # offsets whose spans a tile keeps from the density to the rates
-KEPT_OFFSETS = 6  # offsets whose averaged kernels a tile keeps from the density to the rates (a farther
-# reach is summed by the gather loops: docs/speed.md §3 measures how often)
+KEPT_OFFSETS = 6  # offsets whose averaged kernels a tile keeps from the density to the rates (a tile with a
+# pair farther apart in index is summed by the gather loops: docs/speed.md §3)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -233,10 +240,18 @@ def _averaged_density_tile(X, rho, K, spans, first, a, b, k_max):
             rho[o] += averaged_density_term(X[XR, i] - X[XR, j], pair_h(X[XH, i], X[XH, j]), X[XM, j], K[0, row, o])
 
 
-@njit(cache=True, error_model="numpy", inline="always")
-def has_room(K, k_max, b):
-    """True if K keeps the kernels of offsets up to k_max for the real particles up to b - 1."""
-    return 2 * k_max + 1 <= K.shape[1] and b <= K.shape[2]
+@njit(cache=True, error_model="numpy")
+def has_room(K, spans, k_max, b):
+    """True if K has room for the kernels of the real particles up to b - 1 and of every offset whose span
+    is not empty (k_max bounds each particle's reach with its own h, and may exceed KEPT_OFFSETS where no
+    pair of the tile interacts that far)."""
+    kept = (K.shape[1] - 1) // 2
+    if b > K.shape[2]:
+        return False
+    for k in range(kept + 1, k_max + 1):
+        if spans[1, k_max + k] > spans[0, k_max + k] or spans[1, k_max - k] > spans[0, k_max - k]:
+            return False
+    return True
 
 
 def kept_kernels(n: int, kernels: bool) -> np.ndarray:
@@ -263,7 +278,7 @@ def tile_density(X, rho, K, spans, nx, first, a, b, k_max, P):
     """Summation density of the real particles a..b-1 (real indices) into rho[a..b-1]; the sphere's
     averaged kernels of their pairs into K, if it has room for them (:func:`keeps_kernels`)."""
     if VECTOR and NU == 2 and KERNEL == CUBIC and FORMULATION == OMANG and ENERGY != COMPATIBLE:
-        if has_room(K, k_max, b):
+        if has_room(K, spans, k_max, b):
             _averaged_density_tile(X, rho, K, spans, first, first + a, first + b, k_max)
         else:  # the gather loop (the same sums)
             for i in range(first + a, first + b):
@@ -292,7 +307,7 @@ def tile_rates(X, Q, C, K, spans, nx, first, last, a, b, k_max, P):
     if ENERGY == COMPATIBLE:
         C[:, a:b] = 0.0
     if VECTOR and NU == 2 and KERNEL == CUBIC and FORMULATION == OMANG and ENERGY != COMPATIBLE:
-        if has_room(K, k_max, b):
+        if has_room(K, spans, k_max, b):
             _averaged_tile(X, Q, K, spans, first, first + a, first + b, k_max, P)
         else:  # the gather loop (the same sums)
             for i in range(first + a, first + b):
