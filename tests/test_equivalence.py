@@ -293,3 +293,19 @@ def test_the_spheres_averaged_pairs_keep_their_kernels_where_the_reach_is_short(
     reach = max(k for k in range(1, 12)
                 if np.any(np.abs(state.r[k:] - state.r[:-k]) < (state.h[k:] + state.h[:-k])))
     assert (reach <= tiles.KEPT_OFFSETS) == kept, reach
+
+
+def test_a_tile_keeps_its_kernels_unless_a_pair_is_farther_apart_than_the_room():
+    """``k_max`` bounds each particle's reach with its own h, and exceeds the kept offsets at shocks and at the
+    Sedov centre although no pair there interacts that far: the spans decide."""
+    n, k_max, kept = 100, 9, tiles.KEPT_OFFSETS
+    K = tiles.kept_kernels(n, True)
+    spans = np.zeros((2, 2 * k_max + 1), dtype=np.int64)
+    spans[:, k_max - kept:k_max + kept + 1] = [[10], [20]]  # pairs up to kept apart
+    assert tiles.has_room(K, spans, k_max, n)
+    assert not tiles.has_room(K, spans, k_max, n + 1)  # K has no column for particle n
+    assert not tiles.has_room(tiles.kept_kernels(n, False), spans, k_max, n)
+    for k in (kept + 1, -kept - 1, k_max):
+        wider = spans.copy()
+        wider[:, k_max + k] = [12, 13]
+        assert not tiles.has_room(K, wider, k_max, n), k

@@ -171,14 +171,27 @@ def _classical_density_tile(X, rho, spans, first, a, b, k_max):
 
 
 @njit(cache=True, error_model="numpy")
-def _pair_kernels(X, B, jlo, jhi, k):
-    """B[:, j - jlo] = (K, dK/dr_j, dK/dr_j+k) of the sphere's averaged kernel (cubic, inlined) of the pairs
-    (j, j + k), j = jlo..jhi-1."""
+def _pair_kernels(X, values, k_i, k_j, at, jlo, jhi, k):
+    """values[at + t], k_i[at + t], k_j[at + t] = (K, dK/dr_j, dK/dr_j+k) of the sphere's averaged kernel
+    (cubic, inlined) of the pair (j, j + k), j = jlo + t for t = 0..jhi-jlo-1."""
     j0 = uint64(jlo)
-    for t in range(uint64(jhi - jlo)):
+    o0 = uint64(at)
+    for t in range(uint64(max(jhi - jlo, 0))):
         i = j0 + t
         j = i + uint64(k)
-        B[0, t], B[1, t], B[2, t] = shell_kernel(CUBIC, X[XR, i], X[XR, j], pair_h(X[XH, i], X[XH, j]))
+        o = o0 + t
+        values[o], k_i[o], k_j[o] = shell_kernel(CUBIC, X[XR, i], X[XR, j], pair_h(X[XH, i], X[XH, j]))
+
+
+@njit(cache=True, error_model="numpy")
+def _swapped(K, source, minus, jlo, jhi, at, k):
+    """K[:, minus, j + at + k] = (K, dK/dr_j+k, dK/dr_j) of the pair (j, j + k) in source[:, j + at] (the
+    same kernel seen from the other particle), j = jlo..jhi-1."""
+    values, k_i, k_j = source
+    for j in range(jlo + at, jhi + at):
+        K[0, minus, j + k] = values[j]
+        K[1, minus, j + k] = k_j[j]
+        K[2, minus, j + k] = k_i[j]
 
 
 @njit(cache=True, error_model="numpy")
@@ -188,34 +201,34 @@ def _keep_kernels(X, K, spans, first, a, b, k_max):
 
     The pair (i, i - k) of offset -k is the pair (j, j + k) of offset k seen from its other end, j = i - k:
     the same kernel with the derivatives swapped (:func:`sph1d.sph.averaged.shell_kernel` is symmetric to
-    the bit), so one evaluation serves both particles.
+    the bit), so one evaluation serves both particles: the pairs of offset k are evaluated into K's row for
+    k, and those whose j is not one of them (j < a, mostly) into B.
     """
     kept = (K.shape[1] - 1) // 2
-    B = np.empty((3, b - a + k_max))
-    _pair_kernels(X, B, spans[0, k_max], spans[1, k_max], 0)
-    for i in range(spans[0, k_max], spans[1, k_max]):  # the self pairs
-        for q in range(3):
-            K[q, kept, i - first] = B[q, i - spans[0, k_max]]
+    B = np.empty((3, k_max + 1))
+    lo, hi = spans[0, k_max], spans[1, k_max]  # the self pairs
+    _pair_kernels(X, K[0, kept], K[1, kept], K[2, kept], lo - first, lo, hi, 0)
     for k in range(1, k_max + 1):
+        plus, minus = kept + k, kept - k
         lo_p, hi_p = spans[0, k_max + k], spans[1, k_max + k]  # i whose pair (i, i + k) interacts
         lo_m, hi_m = spans[0, k_max - k] - k, spans[1, k_max - k] - k  # j = i - k of the pairs (i, i - k)
-        if hi_p <= lo_p:
-            lo_p, hi_p = lo_m, lo_m
+        _pair_kernels(X, K[0, plus], K[1, plus], K[2, plus], lo_p - first, lo_p, hi_p, k)
         if hi_m <= lo_m:
-            lo_m, hi_m = lo_p, lo_p
-        jlo = min(lo_p, lo_m)
-        jhi = max(hi_p, hi_m)
-        if jhi <= jlo:
             continue
-        _pair_kernels(X, B, jlo, jhi, k)
-        for i in range(lo_p, hi_p):
-            K[0, kept + k, i - first] = B[0, i - jlo]
-            K[1, kept + k, i - first] = B[1, i - jlo]
-            K[2, kept + k, i - first] = B[2, i - jlo]
-        for j in range(lo_m, hi_m):
-            K[0, kept - k, j + k - first] = B[0, j - jlo]
-            K[1, kept - k, j + k - first] = B[2, j - jlo]
-            K[2, kept - k, j + k - first] = B[1, j - jlo]
+        if hi_p <= lo_p:
+            lo_p = hi_p = hi_m
+        # j of offset -k left of, within and right of those of offset k
+        for jlo, jhi, inside in ((lo_m, min(hi_m, lo_p), False), (max(lo_m, lo_p), min(hi_m, hi_p), True),
+                                 (max(lo_m, hi_p), hi_m, False)):
+            if jhi <= jlo:
+                continue
+            if inside:
+                _swapped(K, (K[0, plus], K[1, plus], K[2, plus]), minus, jlo, jhi, -first, k)
+            else:
+                for j0 in range(jlo, jhi, k_max + 1):  # B holds k_max + 1 pairs at a time
+                    j1 = min(jhi, j0 + k_max + 1)
+                    _pair_kernels(X, B[0], B[1], B[2], 0, j0, j1, k)
+                    _swapped(K, (B[0], B[1], B[2]), minus, j0, j1, -j0, k + j0 - first)
 
 
 @njit(cache=True, error_model="numpy")
