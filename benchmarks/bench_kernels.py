@@ -9,12 +9,14 @@ warm-up that compiles), the best of ``--repeat``:
 - the kernels alone: the shell's (``shell_kernel``, inlined) and the
   ring's (``averaged_kernel``, a call), value and both derivatives, in a
   compiled loop over pairs at |r - r'| < 2h, r < 6h; nanoseconds per pair;
-- the offset-major rates loops alone (sph.tiles), one offset over 4000
-  particles of a converging flow, called from compiled code as the steps
-  call them: the sphere's averaged pairs (cubic), with and without XSPH,
-  and the classical pairs, planar and spherical, for scale; nanoseconds
-  per pair (a loop that falls out of its SIMD code shows here, about 3x
-  slower: docs/speed.md §3);
+- the offset-major pair loops alone (sph.tiles), over 4000 particles of a
+  converging flow, called from compiled code as the steps call them: the
+  rates of the sphere's averaged pairs (cubic; one offset, with and
+  without XSPH; in trees that keep the kernels from the density, read from
+  there), the density of the averaged pairs (every offset, the kernels
+  evaluated where the tree evaluates them), and the classical pairs,
+  planar and spherical, for scale; nanoseconds per pair (a loop that falls
+  out of its SIMD code shows here, about 3x slower: docs/speed.md §3);
 - a step: Noh's implosion and Sedov's blast in the sphere, the Omang
   formulation (averaged-kernel pairs everywhere), fused global steps, one
   thread, for the cubic spline (the vectorised tile loops) and Wendland C4
@@ -86,7 +88,7 @@ def scheme(problem):
 sphere, planar = scheme("sedov"), scheme("sod")
 classical_planar = variants.specialised(tiles._classical_offset, variants.loop_constants(planar))
 classical_sphere = variants.specialised(tiles._classical_offset, variants.loop_constants(sphere))
-# trees from 2026-12-18 on keep the sphere's kernels from the density to the rates (K)
+# trees from 2026-12-18 on keep the sphere's kernels from the density to the rates (K, row k: the pairs (i, i + k))
 KEPT = "K" in inspect.signature(tiles._averaged_offset.py_func).parameters
 if KEPT:
     @njit(error_model="numpy")
@@ -115,9 +117,9 @@ def classical_0(X, Q, K, spans, lo, hi, P):
 def classical_2(X, Q, K, spans, lo, hi, P):
     classical_sphere(X, Q, 0, lo, hi, 1, P, 2, False)
 @njit(error_model="numpy")
-def keep(X, K, kept, lo, hi):  # the kernels of the pairs (i, i + 1), as the density keeps them
+def keep(X, K, lo, hi):  # the kernels of the pairs (i, i + 1), in row 1 as the densities keep them
     for i in range(lo, hi):
-        K[0, kept + 1, i], K[1, kept + 1, i], K[2, kept + 1, i] = shell_kernel(
+        K[0, 1, i], K[1, 1, i], K[2, 1, i] = shell_kernel(
             CUBIC, X[layout.XR, i], X[layout.XR, i + 1], 0.5 * (X[layout.XH, i] + X[layout.XH, i + 1]))
 n = 4000
 r = np.linspace(0.1, 1.0, n + 64)
@@ -127,10 +129,9 @@ X[layout.XC], X[layout.XRHO], X[layout.XP], X[layout.XA], X[layout.XE] = 1.0, 1.
 X[layout.XM], X[layout.XMU], X[layout.XRNU] = 1e-4, 1e-4, r * r
 X[layout.XW] = X[layout.XRNU] * X[layout.XU]
 Q = np.zeros((len(layout.RATE_ROWS), r.size))
-kept = getattr(tiles, "KEPT_OFFSETS", 0)
-K = np.zeros((3, 2 * kept + 1, r.size))
+K = tiles.kept_kernels(r.size, True) if KEPT else np.zeros((3, 1, 0))
 if KEPT:
-    keep(X, K, kept, 10, 10 + n)
+    keep(X, K, 10, 10 + n)
 reach = np.zeros(r.size, dtype=np.int64)
 neighbours.own_reach(X, reach, 0, r.size, 0, r.size, r.size)
 spans = np.zeros((2, 9), dtype=np.int64)

@@ -289,7 +289,7 @@ def test_the_spheres_averaged_pairs_keep_their_kernels_where_the_reach_is_short(
         runs[path] = (state, stepper)
     _same(runs["plain"][0], runs["fused"][0], "fused")
     state, fused = runs["fused"]
-    assert fused._work.K.shape[2] == state.n  # room kept for the kernels
+    assert fused._work.K.shape[2] >= state.n  # room kept for the kernels
     reach = max(k for k in range(1, 12)
                 if np.any(np.abs(state.r[k:] - state.r[:-k]) < (state.h[k:] + state.h[:-k])))
     assert (reach <= tiles.KEPT_OFFSETS) == kept, reach

@@ -369,7 +369,8 @@ class BlockStepper:
         # with threads, the chunks' densities and rates side by side
         self._functions = _CompiledOnDemand(lambda parallel: substeps.block_steps(constants, parallel))
         self._substep, self._run = self._functions[self.threads > 1]  # compiled now, not in the first step
-        self.work = substeps.block_work(n, self.chunk, 64, keeps_kernels(scheme.record._replace(vector=self.vector)))
+        self._kernels = keeps_kernels(scheme.record._replace(vector=self.vector))
+        self.work = substeps.block_work(n, self.chunk, 64, self._kernels)
         self.ring = 1
 
     @property
@@ -384,10 +385,10 @@ class BlockStepper:
         return _fused_unsupported(scheme, integrator_name, "block steps")
 
     def _grow(self, report) -> None:
-        """Room for more ghosts: a new X and reach, the rest kept."""
+        """Room for more ghosts: a new X, reach and K, the rest kept."""
         ghosts = int(max(report[NEED_LEFT], report[NEED_RIGHT]) * 1.5) + 16
-        room = substeps.block_work(self.n, self.chunk, ghosts)
-        self.work = self.work._replace(X=room.X, reach=room.reach)
+        room = substeps.block_work(self.n, self.chunk, ghosts, self._kernels)
+        self.work = self.work._replace(X=room.X, reach=room.reach, K=room.K)
 
     def rates_of(self, state: ParticleState) -> Rates:
         """Refresh ``state`` in place (h, density, pressure, sound speed) and return its rates, as

@@ -73,7 +73,7 @@ class FusedWork(NamedTuple):
     report: np.ndarray  # (STEP_REPORT,): what the step reports (slots of sph.layout)
     C: np.ndarray  # (2 K + 1, n): the compatible update's c_ij at offsets -K..K ((1, 0) without it)
     D: np.ndarray  # (2, width of X): the compatible update's velocity shift and acceleration
-    K: np.ndarray  # (3, 2 KEPT_OFFSETS + 1, n): the sphere's averaged kernels, kept from density to rates
+    K: np.ndarray  # (3, KEPT_OFFSETS + 1, width of X): the sphere's averaged kernels, kept from density to rates
 
 
 def fused_work(n: int, ghosts: int, offsets: int = -1, kernels: bool = False) -> FusedWork:
@@ -88,7 +88,7 @@ def fused_work(n: int, ghosts: int, offsets: int = -1, kernels: bool = False) ->
         spans=np.zeros((n // TILE + 1, 2, 2 * SPAN_OFFSETS + 1), dtype=np.int64),
         tiles=np.zeros((11, tiles)), tile_ints=np.zeros((8, tiles), dtype=np.int64), report=np.zeros(STEP_REPORT),
         C=np.zeros((2 * offsets + 1, n) if keep else (1, 0)), D=np.zeros((2, width if keep else 0)),
-        K=kept_kernels(n, kernels),
+        K=kept_kernels(width, kernels),
     )
 
 

@@ -88,7 +88,7 @@ class BlockWork(NamedTuple):
     marks: np.ndarray  # (chunks,) int: the active chunks and their rings
     report: np.ndarray  # (SUBSTEP_REPORT,): what a substep reports (slots of sph.layout)
     pairs: np.ndarray  # (1, 0): no c_ij kept (the compatible energy update is not in the block steps)
-    K: np.ndarray  # (3, 2 KEPT_OFFSETS + 1, n): the sphere's averaged kernels, kept from density to rates
+    K: np.ndarray  # (3, KEPT_OFFSETS + 1, width of X): the sphere's averaged kernels, kept from density to rates
 
 
 def block_work(n: int, chunk: int, ghosts: int, kernels: bool = False) -> BlockWork:
@@ -101,7 +101,7 @@ def block_work(n: int, chunk: int, ghosts: int, kernels: bool = False) -> BlockW
         C=np.zeros((4, nc), dtype=np.int64), E=np.zeros((8, n)), QN=np.zeros((len(RATE_ROWS), n)),
         X=np.zeros((NX, width)), reach=np.zeros(width, dtype=np.int64), levels=np.zeros(nc, dtype=np.int64),
         marks=np.zeros(nc, dtype=np.int64), report=np.zeros(SUBSTEP_REPORT), pairs=np.zeros((1, 0)),
-        K=kept_kernels(n, kernels),
+        K=kept_kernels(width, kernels),
     )
 
 

@@ -45,8 +45,8 @@ from sph1d.sph.variants import ENERGY, FORMULATION, KERNEL, NU, VECTOR
 
 TILE = 512  # real particles per tile of the loops (the unit of work of a thread)
 SPAN_OFFSETS = 16  # offsets whose spans a tile keeps from the density to the rates
-KEPT_OFFSETS = 6  # offsets whose averaged kernels a tile keeps from the density to the rates (a tile with a
-# pair farther apart in index is summed by the gather loops: docs/speed.md §3)
+KEPT_OFFSETS = 6  # offsets whose averaged kernels the tiles keep from the densities to the rates (a tile with
+# a pair farther apart in index is summed by the gather loops: docs/speed.md §3)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -75,7 +75,8 @@ def _classical_offset(X, Q, first, lo, hi, k, P, nu, xsph_on):
 @njit(cache=True, error_model="numpy")
 def _averaged_offset(X, Q, K, first, lo, hi, k, P, same, xsph_on):
     """Like :func:`_classical_offset` for the sphere's averaged-kernel pairs, with the kernels that the
-    density kept in K (:func:`_averaged_density_tile`).
+    densities kept in K (:func:`_keep_kernels`): the pair (i, i + k) in column i of row k, the pair
+    (i, i - k) in column i - k of row k, seen from its other end (the derivatives swapped).
 
     ``same`` (a literal): k = 0, the self pair of each shell.  A call, not inlined: numba compiles one
     copy per pair of literal flags, each typed on its own, which takes 2/3 of the time that typing the
@@ -84,14 +85,17 @@ def _averaged_offset(X, Q, K, first, lo, hi, k, P, same, xsph_on):
     i0 = uint64(lo)
     j0 = uint64(lo + k)
     o0 = uint64(lo - first)
-    row = (K.shape[1] - 1) // 2 + k
+    row = abs(k)
+    x0 = uint64(lo + min(k, 0))  # the column of the pair: its left particle
+    mine, other = (1, 2) if k >= 0 else (2, 1)  # the rows of dK/dr_i and dK/dr_j
     for t in range(uint64(hi - lo)):
         i = i0 + t
         j = j0 + t
         o = o0 + t
+        x = x0 + t
         p = load_pair(X, i, j, 2)
-        near, t_rho, t_u, t_e, t_x, v, s, c = averaged_terms(p, P, Q[QV, o], same, 2, CUBIC, K[1, row, o],
-                                                             K[2, row, o])
+        near, t_rho, t_u, t_e, t_x, v, s, c = averaged_terms(p, P, Q[QV, o], same, 2, CUBIC, K[mine, row, x],
+                                                             K[other, row, x])
         Q[QRHO, o] += t_rho if near else 0.0
         Q[QU, o] += t_u if near else 0.0
         Q[QE, o] += t_e if near else 0.0
@@ -171,11 +175,11 @@ def _classical_density_tile(X, rho, spans, first, a, b, k_max):
 
 
 @njit(cache=True, error_model="numpy")
-def _pair_kernels(X, values, k_i, k_j, at, jlo, jhi, k):
-    """values[at + t], k_i[at + t], k_j[at + t] = (K, dK/dr_j, dK/dr_j+k) of the sphere's averaged kernel
-    (cubic, inlined) of the pair (j, j + k), j = jlo + t for t = 0..jhi-jlo-1."""
+def _pair_kernels(X, values, k_i, k_j, jlo, jhi, k, at):
+    """values[j - at], k_i[j - at], k_j[j - at] = (K, dK/dr_j, dK/dr_j+k) of the sphere's averaged kernel
+    (cubic, inlined) of the pairs (j, j + k), j = jlo..jhi-1 (indices of X)."""
     j0 = uint64(jlo)
-    o0 = uint64(at)
+    o0 = uint64(jlo - at)
     for t in range(uint64(max(jhi - jlo, 0))):
         i = j0 + t
         j = i + uint64(k)
@@ -184,93 +188,73 @@ def _pair_kernels(X, values, k_i, k_j, at, jlo, jhi, k):
 
 
 @njit(cache=True, error_model="numpy")
-def _swapped(K, source, minus, jlo, jhi, at, k):
-    """K[:, minus, j + at + k] = (K, dK/dr_j+k, dK/dr_j) of the pair (j, j + k) in source[:, j + at] (the
-    same kernel seen from the other particle), j = jlo..jhi-1."""
-    values, k_i, k_j = source
-    for j in range(jlo + at, jhi + at):
-        K[0, minus, j + k] = values[j]
-        K[1, minus, j + k] = k_j[j]
-        K[2, minus, j + k] = k_i[j]
+def _keep_kernels(X, K, B, spans, first, a, b, k_max):
+    """The kernels of the pairs of the particles a..b-1 of X (a tile), each pair evaluated once.
 
-
-@njit(cache=True, error_model="numpy")
-def _keep_kernels(X, K, spans, first, a, b, k_max):
-    """K[:, KEPT + k, i - first] = (K, dK/dr_i, dK/dr_j) of the pairs (i, j = i + k) of the real particles
-    a..b-1 within the spans (KEPT = (rows of K - 1) / 2), each pair evaluated once.
-
-    The pair (i, i - k) of offset -k is the pair (j, j + k) of offset k seen from its other end, j = i - k:
-    the same kernel with the derivatives swapped (:func:`sph1d.sph.averaged.shell_kernel` is symmetric to
-    the bit), so one evaluation serves both particles: the pairs of offset k are evaluated into K's row for
-    k, and those whose j is not one of them (j < a, mostly) into B.
+    K[:, k, x] = (K, dK/dr_x, dK/dr_x+k) of the pair (x, x + k) for the tile's x whose pair interacts
+    (k = 0..min(k_max, rows of K - 1)): the pair (i, i - k) of the tile's offset -k is the pair
+    (i - k, i) of offset k seen from its other end, with the same kernel and the derivatives swapped
+    (:func:`sph1d.sph.averaged.shell_kernel` is symmetric to the bit).  Where i - k is left of the
+    tile, the tile to the left keeps that pair (the rates, which run after every density, read it
+    there), and this tile's density takes it from B[:, k, i - a]; the first tile keeps the pairs of
+    the left ghosts in their own columns of K.
     """
-    kept = (K.shape[1] - 1) // 2
-    B = np.empty((3, k_max + 1))
     lo, hi = spans[0, k_max], spans[1, k_max]  # the self pairs
-    _pair_kernels(X, K[0, kept], K[1, kept], K[2, kept], lo - first, lo, hi, 0)
-    for k in range(1, k_max + 1):
-        plus, minus = kept + k, kept - k
-        lo_p, hi_p = spans[0, k_max + k], spans[1, k_max + k]  # i whose pair (i, i + k) interacts
-        lo_m, hi_m = spans[0, k_max - k] - k, spans[1, k_max - k] - k  # j = i - k of the pairs (i, i - k)
-        _pair_kernels(X, K[0, plus], K[1, plus], K[2, plus], lo_p - first, lo_p, hi_p, k)
-        if hi_m <= lo_m:
-            continue
-        if hi_p <= lo_p:
-            lo_p = hi_p = hi_m
-        # j of offset -k left of, within and right of those of offset k
-        for jlo, jhi, inside in ((lo_m, min(hi_m, lo_p), False), (max(lo_m, lo_p), min(hi_m, hi_p), True),
-                                 (max(lo_m, hi_p), hi_m, False)):
-            if jhi <= jlo:
-                continue
-            if inside:
-                _swapped(K, (K[0, plus], K[1, plus], K[2, plus]), minus, jlo, jhi, -first, k)
-            else:
-                for j0 in range(jlo, jhi, k_max + 1):  # B holds k_max + 1 pairs at a time
-                    j1 = min(jhi, j0 + k_max + 1)
-                    _pair_kernels(X, B[0], B[1], B[2], 0, j0, j1, k)
-                    _swapped(K, (B[0], B[1], B[2]), minus, j0, j1, -j0, k + j0 - first)
+    _pair_kernels(X, K[0, 0], K[1, 0], K[2, 0], lo, hi, 0, 0)
+    for k in range(1, min(k_max, K.shape[1] - 1) + 1):
+        _pair_kernels(X, K[0, k], K[1, k], K[2, k], spans[0, k_max + k], spans[1, k_max + k], k, 0)
+        lo_m, hi_m = spans[0, k_max - k] - k, min(spans[1, k_max - k] - k, a)  # the j < a of (j, j + k)
+        if a == first:  # the left ghosts: only this tile reads and writes their columns
+            _pair_kernels(X, K[0, k], K[1, k], K[2, k], lo_m, hi_m, k, 0)
+        else:
+            _pair_kernels(X, B[0, k], B[1, k], B[2, k], lo_m, hi_m, k, a - k)
 
 
 @njit(cache=True, error_model="numpy")
 def _averaged_density_tile(X, rho, K, spans, first, a, b, k_max):
-    """rho_i = sum_j m_j K(r_i, r_j; h_ij) with the sphere's averaged kernel (cubic), offset-major; the
-    kernels of the tile's pairs are kept in K for its rates (:func:`_keep_kernels`)."""
-    _keep_kernels(X, K, spans, first, a, b, k_max)
-    kept = (K.shape[1] - 1) // 2
+    """rho_i = sum_j m_j K(r_i, r_j; h_ij) with the sphere's averaged kernel (cubic), offset-major, from
+    the kernels of the tile's pairs, which it keeps in K for the rates (:func:`_keep_kernels`)."""
+    B = np.empty((3, K.shape[1], K.shape[1]))
+    _keep_kernels(X, K, B, spans, first, a, b, k_max)
     for i in range(a, b):
         rho[i - first] = 0.0
     for k in range(-k_max, k_max + 1):
         lo = spans[0, k + k_max]
         hi = spans[1, k + k_max]
-        i0 = uint64(lo)
-        j0 = uint64(lo + k)
-        o0 = uint64(lo - first)
-        row = kept + k
-        for t in range(uint64(max(hi - lo, 0))):
+        m = abs(k)
+        # the pairs (i, i - m) with i - m left of the tile: from B (none if the left ghosts are in K)
+        split = lo if (k >= 0 or a == first) else min(max(a + m, lo), hi)
+        for i in range(lo, split):
+            rho[i - first] += averaged_density_term(X[XR, i] - X[XR, i + k], pair_h(X[XH, i], X[XH, i + k]),
+                                                    X[XM, i + k], B[0, m, i - a])
+        i0 = uint64(split)
+        j0 = uint64(split + k)
+        o0 = uint64(split - first)
+        x0 = uint64(split + min(k, 0))
+        for t in range(uint64(max(hi - split, 0))):
             i = i0 + t
             j = j0 + t
-            o = o0 + t
-            rho[o] += averaged_density_term(X[XR, i] - X[XR, j], pair_h(X[XH, i], X[XH, j]), X[XM, j], K[0, row, o])
+            rho[o0 + t] += averaged_density_term(X[XR, i] - X[XR, j], pair_h(X[XH, i], X[XH, j]), X[XM, j],
+                                                 K[0, m, x0 + t])
 
 
 @njit(cache=True, error_model="numpy")
 def has_room(K, spans, k_max, b):
-    """True if K has room for the kernels of the real particles up to b - 1 and of every offset whose span
+    """True if K has room for the kernels of the particles up to b - 1 of X and of every offset whose span
     is not empty (k_max bounds each particle's reach with its own h, and may exceed KEPT_OFFSETS where no
     pair of the tile interacts that far)."""
-    kept = (K.shape[1] - 1) // 2
     if b > K.shape[2]:
         return False
-    for k in range(kept + 1, k_max + 1):
+    for k in range(K.shape[1], k_max + 1):
         if spans[1, k_max + k] > spans[0, k_max + k] or spans[1, k_max - k] > spans[0, k_max - k]:
             return False
     return True
 
 
-def kept_kernels(n: int, kernels: bool) -> np.ndarray:
-    """Room for the averaged kernels of the pairs of n particles up to KEPT_OFFSETS away ((3, 1, 0) if not
-    ``kernels``: then no tile has room, and the gather loops sum the averaged pairs)."""
-    return np.zeros((3, 2 * KEPT_OFFSETS + 1, n) if kernels else (3, 1, 0))
+def kept_kernels(width: int, kernels: bool) -> np.ndarray:
+    """Room for the averaged kernels of the pairs up to KEPT_OFFSETS apart of the particles of an X of that
+    width ((3, 1, 0) if not ``kernels``: then no tile has room, and the gather loops sum the averaged pairs)."""
+    return np.zeros((3, KEPT_OFFSETS + 1, width) if kernels else (3, 1, 0))
 
 
 def keeps_kernels(record) -> bool:
@@ -291,9 +275,11 @@ def tile_density(X, rho, K, spans, nx, first, a, b, k_max, P):
     """Summation density of the real particles a..b-1 (real indices) into rho[a..b-1]; the sphere's
     averaged kernels of their pairs into K, if it has room for them (:func:`keeps_kernels`)."""
     if VECTOR and NU == 2 and KERNEL == CUBIC and FORMULATION == OMANG and ENERGY != COMPATIBLE:
-        if has_room(K, spans, k_max, b):
+        if has_room(K, spans, k_max, first + b):
             _averaged_density_tile(X, rho, K, spans, first, first + a, first + b, k_max)
-        else:  # the gather loop (the same sums)
+        else:  # the gather loop (the same sums); the kernels kept for the tiles beside this one
+            if first + b <= K.shape[2]:
+                _keep_kernels(X, K, np.empty((3, K.shape[1], K.shape[1])), spans, first, first + a, first + b, k_max)
             for i in range(first + a, first + b):
                 rho[i - first] = density_row(X, i, max(0, i - k_max), min(nx, i + k_max + 1) - 1, True, P)
     elif VECTOR and not (NU > 0 and FORMULATION == OMANG) and ENERGY != COMPATIBLE:
@@ -320,7 +306,7 @@ def tile_rates(X, Q, C, K, spans, nx, first, last, a, b, k_max, P):
     if ENERGY == COMPATIBLE:
         C[:, a:b] = 0.0
     if VECTOR and NU == 2 and KERNEL == CUBIC and FORMULATION == OMANG and ENERGY != COMPATIBLE:
-        if has_room(K, spans, k_max, b):
+        if has_room(K, spans, k_max, first + b):
             _averaged_tile(X, Q, K, spans, first, first + a, first + b, k_max, P)
         else:  # the gather loop (the same sums)
             for i in range(first + a, first + b):
