@@ -275,9 +275,9 @@ def test_a_failing_fused_step_reports_like_the_plain_path():
 @pytest.mark.parametrize("h_factor,kept", [(2.0, True), (3.6, False)])
 def test_the_spheres_averaged_pairs_keep_their_kernels_where_the_reach_is_short(h_factor, kept):
     """In a sphere with Omang's formulation and the cubic spline the tiles keep each pair's kernel from the
-    density to the rates, for offsets up to ``tiles.KEPT_OFFSETS`` (h = 2 spacings reach 4); a particle that
-    reaches farther (h = 3.6 spacings: 7) has its tile summed by the gather loops.  Both give the plain
-    path's numbers to the bit."""
+    densities to the rates, for offsets up to ``tiles.KEPT_OFFSETS`` (h = 2 spacings reach 4); a tile with
+    a pair farther apart (h = 3.6 spacings: 7) is summed by the gather loops.  Both give the plain path's
+    numbers to the bit."""
     overrides = ["problem.compare=none", "engine.threads=1", "time.stepping=global", f"sph.h_factor={h_factor}"]
     runs = {}
     for path in ("plain", "fused"):
@@ -309,3 +309,29 @@ def test_a_tile_keeps_its_kernels_unless_a_pair_is_farther_apart_than_the_room()
         wider = spans.copy()
         wider[:, k_max + k] = [12, 13]
         assert not tiles.has_room(K, wider, k_max, n), k
+
+
+def test_kept_tiles_beside_a_tile_of_the_gather_loops_read_the_kernels_it_kept():
+    """Offset -k of a tile reads the pairs whose left particle is in the tile to its left, which keeps them
+    even where a wider pair sends it to the gather loops: a tenfold density jump of equal-mass shells puts
+    pairs 7 and more apart in the tiles at the jump only; fused and plain steps agree to the bit."""
+    overrides = [*_overrides(2, "cubic", "omang", "leapfrog", "centre", "wall", "ideal", 0.0, "radial", 0.0),
+                 "particles.spacing=equal-mass",
+                 "initial.regions=[{r_max=0.5, density=1.0, pressure=1.0}, {r_max=1.0, density=0.1, pressure=1.0}]"]
+    runs = {}
+    for path in ("plain", "fused"):
+        simulation = sph1d.Simulation(sph1d.load_config("custom", nu=2, n=2000, overrides=[
+            *overrides, f"engine.path={path}"]))
+        state, rates, stepper = simulation.state, simulation.rates, simulation.stepper
+        for _ in range(STEPS):
+            state, rates, _, _ = stepper.step(state, rates, stepper.time_step(state, rates).dt)
+        runs[path] = state
+    _same(runs["plain"], runs["fused"], "fused")
+    state = runs["fused"]
+    reach = np.zeros(state.n, dtype=int)  # the widest interacting pair of each particle, in index
+    for k in range(1, 40):
+        near = np.abs(state.r[k:] - state.r[:-k]) < (state.h[k:] + state.h[:-k])
+        reach[k:][near] = k
+        reach[:-k][near] = np.maximum(reach[:-k][near], k)
+    wide = [bool(reach[a:a + tiles.TILE].max() > tiles.KEPT_OFFSETS) for a in range(0, state.n, tiles.TILE)]
+    assert any(wide) and not all(wide), wide

@@ -21,11 +21,12 @@ physics is that of :func:`sph1d.sph.physics.pair_terms` and
 :func:`~sph1d.sph.physics.density_term`, inlined.
 
 The sphere's averaged kernel, a closed-form shell integral, costs more than
-the rest of its pair.  Positions and h do not change between a tile's
-density and its rates, so the density evaluates each pair's kernel once for
-both of its particles and keeps it in K, and the rates read it there
-(:func:`_keep_kernels`); a tile with an interacting pair more than
-``KEPT_OFFSETS`` apart in index is summed by the gather loops instead.
+the rest of its pair.  Positions and h do not change between the densities
+of a step and its rates, so the densities evaluate each pair's kernel once,
+for both of its particles, and keep it in K; the rates, which run after
+every tile's density, read it there (:func:`_keep_kernels`).  A tile with
+an interacting pair more than ``KEPT_OFFSETS`` apart in index is summed by
+the gather loops instead.
 """
 
 from __future__ import annotations
@@ -300,8 +301,8 @@ def tile_rates(X, Q, C, K, spans, nx, first, last, a, b, k_max, P):
     """Rates of the real particles a..b-1 (real indices) into Q; returns their ghost power (left, right).
 
     The compatible energy update: also the pairs' c_ij into C (columns a..b-1, offsets up to k_max,
-    which C must have room for) and s_i into Q[QS].  K: the kernels that :func:`tile_density` kept
-    for these particles, with the same spans.
+    which C must have room for) and s_i into Q[QS].  K: the kernels that the densities of this step
+    kept (:func:`tile_density`, with the same spans).
     """
     if ENERGY == COMPATIBLE:
         C[:, a:b] = 0.0
