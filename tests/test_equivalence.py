@@ -335,3 +335,27 @@ def test_kept_tiles_beside_a_tile_of_the_gather_loops_read_the_kernels_it_kept()
         reach[:-k][near] = np.maximum(reach[:-k][near], k)
     wide = [bool(reach[a:a + tiles.TILE].max() > tiles.KEPT_OFFSETS) for a in range(0, state.n, tiles.TILE)]
     assert any(wide) and not all(wide), wide
+
+
+def test_block_steps_on_one_level_reflect_a_shell_at_the_centre_as_the_global_leapfrog_does():
+    """A shell of Noh's implosion passes through the centre at the 32nd step: the block steps reflect it before
+    its h is taken from the spacing, as the leapfrog does, and chunks of 2 particles widen the rings (the
+    prediction is repeated after the reflection): bit for bit the global leapfrog."""
+    overrides = ["problem.compare=none", "engine.threads=1"]
+    glob = sph1d.Simulation(sph1d.load_config("noh", nu=2, n=40, overrides=[*overrides, "engine.path=fused"]))
+    block = sph1d.Simulation(sph1d.load_config("noh", nu=2, n=40, overrides=[
+        *overrides, "time.stepping=block", "time.block_size=2"]))
+    one, blocks = glob.stepper, block.stepper
+    dt = 0.25 * one.time_step(glob.state, glob.rates).dt
+    a, rates_a = glob.state, glob.rates
+    blocks.start(block.state, block.rates)
+    t, crossed = block.state.t, False
+    for _ in range(40):
+        t_next = t + dt
+        a, rates_a, _, _ = one.step(a, rates_a, t_next - t)  # the step the block steps take, to the last bit
+        done = blocks.advance(t_next, dt, 0.0)
+        t = t_next
+        assert done.limit == "finest level 0"
+        _same(a, done.state, "block")
+        crossed |= a.u[0] > 0.0
+    assert crossed

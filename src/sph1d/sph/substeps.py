@@ -237,6 +237,22 @@ def wake_neighbours(W, tau, dtick, first, n, chunk):
 
 
 @njit(cache=True, error_model="numpy")
+def _reflect(W, count):
+    """The shells among the first ``count`` that moved through the centre, reflected (physics.through_centre):
+    their predicted position and velocity, their u_half, and the drift and the rates that a repeated
+    prediction of this substep (wider rings, more ghosts) starts from, so that it predicts the reflected
+    shell."""
+    E, H, D, Q = W.E, W.H, W.D, W.Q
+    for i in range(count):
+        if E[SR, i] < 0.0:
+            D[DR, i] = -D[DR, i]
+            D[DV, i] = -D[DV, i]
+            Q[QU, i] = -Q[QU, i]
+            Q[QX, i] = -Q[QX, i]
+    through_centre(E[SR], E[SU], H[HU], count)
+
+
+@njit(cache=True, error_model="numpy")
 def _mark_rings(marks, ring):
     """Mark the rings around the active chunks (marked 1): 2 density, 3 positions and h, 4 positions."""
     nc = marks.size
@@ -282,14 +298,14 @@ def _block_substep(work, scheme, ends_now, eos_params, clock):
             if marks[c] > 0:
                 predict(W, tau, dtick, c, n, chunk, marks[c] == ACTIVE_CHUNK)
         r = E[SR]
+        if P.centre and r[0] < 0.0 and marks[0] == ACTIVE_CHUNK:  # as the leapfrog does, before h
+            _reflect(W, min(chunk, n))
         # h for the chunks of the geometry ring (a particle at the end of a run of marks uses its outer neighbour)
         first_gap, last_gap = end_gaps(P, r, ends)
         for c in range(nc):
             if ACTIVE_CHUNK <= marks[c] <= GEOMETRY_RING:
                 lo, hi = chunk_range(c, n, chunk)
                 spacing_lengths(P, r, E[SH], first_gap, last_gap, lo, hi)
-        if P.centre and r[0] < 0.0 and marks[0] == ACTIVE_CHUNK:  # as the leapfrog does
-            through_centre(r, E[SU], H[HU], min(chunk, n))
         # ghosts, from the chunks at the ends (if they are in the rings)
         n_left = 0
         n_right = 0
