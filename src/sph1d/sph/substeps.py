@@ -284,7 +284,7 @@ def _block_substep(work, scheme, ends_now, eos_params, clock):
     P = Scheme(*scheme)
     ends = Ends(*ends_now)
     tau, dtick, delta, dt_floor, ring = Clock(*clock)
-    S, H, C, E, X, reach = W.S, W.H, W.C, W.E, W.X, W.reach
+    S, C, E, X, reach = W.S, W.C, W.E, W.X, W.reach
     levels, marks, report = W.levels, W.marks, W.report
     chunk = P.chunk
     n = S.shape[1]
