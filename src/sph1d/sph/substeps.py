@@ -239,7 +239,7 @@ def wake_neighbours(W, tau, dtick, first, n, chunk):
 @njit(cache=True, error_model="numpy")
 def _reflect(W, count):
     """The shells among the first ``count`` that moved through the centre, reflected (physics.through_centre):
-    their predicted position and velocity, their u_half, and the drift and the rates that a repeated
+    their predicted position and velocity, their u_half, and the drift and the acceleration that a repeated
     prediction of this substep (wider rings, more ghosts) starts from, so that it predicts the reflected
     shell."""
     E, H, D, Q = W.E, W.H, W.D, W.Q
@@ -248,7 +248,6 @@ def _reflect(W, count):
             D[DR, i] = -D[DR, i]
             D[DV, i] = -D[DV, i]
             Q[QU, i] = -Q[QU, i]
-            Q[QX, i] = -Q[QX, i]
     through_centre(E[SR], E[SU], H[HU], count)
 
 
