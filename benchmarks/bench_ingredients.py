@@ -1,5 +1,6 @@
 """What each ingredient beyond the paper costs per step: the radial viscosity, the conductivity, the
-compatible energy update (each on top of the classic scheme), and the best scheme, on the fused global steps.
+compatible energy update, the viscosity switch (each on top of the classic scheme), and the best scheme, on
+the fused global steps.
 
     python benchmarks/bench_ingredients.py [--n 4000] [--repeat 3]
 
@@ -24,6 +25,7 @@ INGREDIENTS = {  # each on top of the classic scheme
     "radial viscosity": ["sph.scheme=classic", "sph.viscosity=radial"],
     "conductivity 1": ["sph.scheme=classic", "sph.conductivity=1.0"],
     "compatible energy": ["sph.scheme=classic", "sph.energy=compatible"],
+    "viscosity switch": ["sph.scheme=classic", "sph.switch_floor=0.1"],
     "scheme best": ["sph.scheme=best"],
 }
 CASES = {  # problem, nu, end time for about 200 steps at N = 4000 (scaled by 4000 / N)

@@ -31,6 +31,10 @@ from sph1d.engine.simulation import SimulationError
     (["bogus.key=1"], r"unknown section \[bogus\]"),
     (["problem.energy=3"], "unknown key.*problem.energy"),
     (["engine.threads=-1"], "engine.threads = -1 must be >= 0"),
+    (["sph.switch_floor=0.0"], r"sph.switch_floor = 0.0 must be in \(0, 1\]"),
+    (["sph.switch_floor=1.5"], r"sph.switch_floor = 1.5 must be in \(0, 1\]"),
+    (["sph.switch_decay=-0.1"], "sph.switch_decay = -0.1 must be > 0"),
+    (["sph.switch_decay=inf"], "sph.switch_decay = inf must be > 0 and finite"),
     ([f"engine.threads={numba.config.NUMBA_NUM_THREADS + 1}"],
      f"engine.threads = {numba.config.NUMBA_NUM_THREADS + 1}: at most {numba.config.NUMBA_NUM_THREADS} here"),
 ])

@@ -35,13 +35,13 @@ from sph1d.engine.steppers import BlockStepper, FusedStepper, PlainStepper
 from sph1d.model.setup import physical_setup
 from sph1d.sph import tiles
 
-FIELDS = ("r", "u", "e", "rho", "p", "c", "h")
+FIELDS = ("r", "u", "e", "rho", "p", "c", "h", "s")
 RATES = ("du", "de", "drift", "vsig", "compression")
 STEPS = 5
 N = 40
 
 
-def _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph, viscosity, conductivity):
+def _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph, viscosity, conductivity, switch):
     r_min = 0.0 if (left == "centre" or nu == 0) else 1.0
     r_max, middle = r_min + 1.0, r_min + 0.5
     if eos == "isothermal":
@@ -56,7 +56,7 @@ def _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph, visc
         f"boundaries.left_velocity={0.2 if left == 'piston' else 0.0}",
         f"boundaries.right_velocity={-0.2 if right == 'piston' else 0.0}",
         "eos.p_inf=0.1", "problem.compare=none", "engine.threads=1", "time.block_size=16",
-        f"sph.viscosity={viscosity}", f"sph.conductivity={conductivity}",
+        f"sph.viscosity={viscosity}", f"sph.conductivity={conductivity}", f"sph.switch_floor={switch}",
         "sph.energy=standard",  # the plain path's (auto would be compatible on the fused steps only)
     ]
 
@@ -78,22 +78,23 @@ def _by_default(stepper, nu, kernel, formulation) -> bool:
 
 def _generate():
     """Every accepted combination, as (nu, overrides, id, the steppers that can run it, the kernel, the
-    formulation); EOS, XSPH, viscosity and conductivity rotate so that each of their values is paired with
-    each path."""
+    formulation); EOS, XSPH, viscosity, conductivity and the viscosity switch rotate so that each of their
+    values is paired with each path."""
     cases = []
-    rotation = itertools.cycle(itertools.product(names.EOS, (0.0, 0.5), names.VISCOSITIES, (0.0, 1.0)))
+    rotation = itertools.cycle(itertools.product(names.EOS, (0.0, 0.5), names.VISCOSITIES, (0.0, 1.0), (1.0, 0.2)))
     for nu, kernel, formulation, integrator, left, right in itertools.product(
             (0, 1, 2), names.KERNELS, names.FORMULATIONS, names.INTEGRATORS, names.BOUNDARIES, names.BOUNDARIES):
         if nu == 0 and formulation != names.FORMULATIONS.name(0):
             continue  # for nu = 0 the formulations are the same scheme
-        eos, xsph, viscosity, conductivity = next(rotation)
-        overrides = _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph, viscosity, conductivity)
+        eos, xsph, viscosity, conductivity, switch = next(rotation)
+        overrides = _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph, viscosity, conductivity,
+                               switch)
         try:
             config = sph1d.load_config("custom", nu=nu, n=N, overrides=overrides)
         except ConfigError:
             continue  # a combination the configuration refuses (e.g. a centre on the right)
         steppers = {stepper for stepper in (FusedStepper, BlockStepper) if _runs_on(stepper, config)}
-        name = f"nu{nu}-{kernel}-{formulation}-{integrator}-{left}-{right}-{eos}-{viscosity}-c{conductivity}"
+        name = f"nu{nu}-{kernel}-{formulation}-{integrator}-{left}-{right}-{eos}-{viscosity}-c{conductivity}-s{switch}"
         cases.append((nu, overrides, name, steppers, kernel, formulation))
     return cases
 
@@ -124,7 +125,8 @@ BLOCK_CASES = _params(BlockStepper)
 
 def test_the_cases_cover_every_registered_name():
     seen = {key: set() for key in ("sph.kernel", "sph.formulation", "time.integrator", "boundaries.left",
-                                   "boundaries.right", "eos.kind", "sph.viscosity", "sph.conductivity")}
+                                   "boundaries.right", "eos.kind", "sph.viscosity", "sph.conductivity",
+                                   "sph.switch_floor")}
     for case in CASES:
         for item in case.values[1]:
             key, value = item.split("=", 1)
@@ -137,6 +139,7 @@ def test_the_cases_cover_every_registered_name():
     assert seen["eos.kind"] == set(names.EOS)
     assert seen["sph.viscosity"] == set(names.VISCOSITIES)
     assert seen["sph.conductivity"] == {"0.0", "1.0"}
+    assert seen["sph.switch_floor"] == {"1.0", "0.2"}
     assert FUSED_CASES and BLOCK_CASES
     default = [case for case in CASES if not case.marks]
     kernels = {item.split("=", 1)[1] for case in default for item in case.values[1] if item.startswith("sph.kernel=")}
@@ -315,7 +318,7 @@ def test_kept_tiles_beside_a_tile_of_the_gather_loops_read_the_kernels_it_kept()
     """Offset -k of a tile reads the pairs whose left particle is in the tile to its left, which keeps them
     even where a wider pair sends it to the gather loops: a tenfold density jump of equal-mass shells puts
     pairs 7 and more apart in the tiles at the jump only; fused and plain steps agree to the bit."""
-    overrides = [*_overrides(2, "cubic", "omang", "leapfrog", "centre", "wall", "ideal", 0.0, "radial", 0.0),
+    overrides = [*_overrides(2, "cubic", "omang", "leapfrog", "centre", "wall", "ideal", 0.0, "radial", 0.0, 1.0),
                  "particles.spacing=equal-mass",
                  "initial.regions=[{r_max=0.5, density=1.0, pressure=1.0}, {r_max=1.0, density=0.1, pressure=1.0}]"]
     runs = {}

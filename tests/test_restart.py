@@ -70,6 +70,9 @@ CASES = {
     "sod-sphere-rk2": ("sod", 2, ("time.integrator='rk2'",)),
     "noh-plane-plain": ("noh", 0, ("engine.path='plain'",)),
     "sedov-cylinder-global": ("sedov", 1, ("time.stepping='global'",)),
+    # the viscosity switch, evolved per particle: on global and on block steps
+    "sod-switch": ("sod", 0, ("sph.switch_floor=0.1",)),
+    "sedov-switch": ("sedov", 2, ("sph.switch_floor=0.1",)),
 }
 
 

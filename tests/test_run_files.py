@@ -270,9 +270,21 @@ def test_snapshots_are_stored_compressed_and_read_back_bit_for_bit(tmp_path):
     assert (tmp_path / "sod.h5").stat().st_size < 0.5 * raw  # measured: about a quarter
     run = read_run(tmp_path / "sod.h5")
     for (state, arrays), read, checkpoint in zip(kept, run.snapshots, run.checkpoints):
-        for name in ("r", "u", "e", "rho", "p", "c", "m", "h"):
+        for name in ("r", "u", "e", "rho", "p", "c", "m", "h", "s"):
             assert np.array_equal(getattr(state, name), getattr(read, name)), name
         assert all(np.array_equal(arrays[name], checkpoint.arrays[name]) for name in arrays)
+
+
+def test_a_file_written_before_the_viscosity_switch_reads_with_the_full_viscosity(tmp_path):
+    config = sph1d.load_config("sod", n=100, overrides=["time.t_end=0.002", "problem.compare=none",
+                                                         "sph.switch_floor=0.5"])
+    with SnapshotWriter(tmp_path / "sod.h5", config) as writer:
+        sph1d.Simulation(config).run(on_snapshot=lambda state, step: writer.write(state, step))
+    assert np.all(read_run(tmp_path / "sod.h5").snapshots[-1].s < 1.0)
+    with h5py.File(tmp_path / "sod.h5", "r+") as fh:  # as the files of earlier versions are
+        for key in fh["snapshots"]:
+            del fh["snapshots"][key]["viscosity_switch"]
+    assert all(np.array_equal(state.s, np.ones(100)) for state in read_run(tmp_path / "sod.h5").snapshots)
 
 
 def test_a_killed_run_leaves_its_snapshots_readable_and_restartable(tmp_path):

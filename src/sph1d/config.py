@@ -157,6 +157,11 @@ class SPHSection:
                                 "paper formulation: averaged kernel where r < axis_factor * h (the paper: 2)")
     conductivity: float = option(_BY_DEFAULT["sph.conductivity"],
                                  "artificial conductivity coefficient (0 = off; Price 2008)")
+    switch_floor: float = option(_BY_DEFAULT["sph.switch_floor"],
+                                 "viscosity switch (Morris & Monaghan 1997): the floor in (0, 1] to which each "
+                                 "particle's factor of the viscosity decays away from compression (1 = off)")
+    switch_decay: float = option(_BY_DEFAULT["sph.switch_decay"],
+                                 "viscosity switch: its decay rate toward the floor, in units of c / h")
     xsph: float = option(0.0, "XSPH particle-motion factor epsilon (0 = off; the paper uses it for blast waves)")
 
 
@@ -406,6 +411,9 @@ def validate(config: Config) -> None:
         value = getattr(s, name)
         need(value >= 0.0 and math.isfinite(value), f"sph.{name} = {value!r} must be >= 0")
     need(s.axis_factor > 0.0, f"sph.axis_factor = {s.axis_factor!r} must be > 0")
+    need(0.0 < s.switch_floor <= 1.0, f"sph.switch_floor = {s.switch_floor!r} must be in (0, 1] (1: no switch)")
+    need(s.switch_decay > 0.0 and math.isfinite(s.switch_decay),
+         f"sph.switch_decay = {s.switch_decay!r} must be > 0 and finite")
     need(config.engine.threads >= 0, f"engine.threads = {config.engine.threads!r} must be >= 0 (0: automatic)")
     if config.engine.threads > 1:
         import numba  # only here: listing and showing configs need no compiler

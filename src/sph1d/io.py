@@ -11,7 +11,8 @@ HDF5 layout (one file per run)::
                            source, sha256; the config holds it inline
     /snapshots/000000      attrs: t, step; datasets position, velocity, density,
                            pressure, specific_internal_energy, sound_speed, mass,
-                           smoothing_length (arrays deflate-compressed, COMPRESSION)
+                           smoothing_length, viscosity_switch (arrays deflate-compressed,
+                           COMPRESSION; a file without viscosity_switch reads as 1)
     /snapshots/000000/restart   what the run needs besides the particles to continue
                            bit for bit from the snapshot (sph1d.engine.restart.Checkpoint):
                            attrs stepper, steps, particle_steps, work, limits, left, right
@@ -513,7 +514,8 @@ def _read_open_run(fh: h5py.File, path: Path) -> RunFile:
     snapshots, steps, checkpoints = [], [], []
     for key in sorted(fh["snapshots"]):
         group = fh["snapshots"][key]
-        arrays = {short: np.array(group[long]) for short, long in STANDARD_NAMES.items()}
+        arrays = {short: np.array(group[long]) for short, long in STANDARD_NAMES.items()
+                  if short != "s" or long in group}  # files older than the viscosity switch: s = 1
         snapshots.append(ParticleState(t=float(group.attrs["t"]), **arrays))
         steps.append(int(group.attrs["step"]))
         checkpoints.append(_read_checkpoint(group["restart"]) if "restart" in group else None)

@@ -138,8 +138,8 @@ SCHEMES = Names("sph.scheme", {
     "paper": "Zubov & Lebedev as published, for reproduction",
     "classic": "sph1d's measured choices: Omang's kernels, summation density, leapfrog",
     "best": "the best measured choices: classic with the radial viscosity",
-    "sharp": "best with Wendland C4 (h = 1.6 spacings) and a softer viscosity (beta 0.5, eta 0.3): "
-             "sharper shocks, less robust; not yet the default",
+    "sharp": "best with Wendland C4 (h = 1.6 spacings), a softer viscosity (beta 0.5, eta 0.3) and the "
+             "viscosity switch (floor 0.1): sharper shocks, less robust; not yet the default",
 })
 
 ENGINE_PATHS = Names("engine.path", {

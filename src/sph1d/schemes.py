@@ -20,10 +20,12 @@ density, planar runs the same.  The compatible energy update (total energy
 to round-off) is not in it yet: in the cold inflow of Noh's cylinder it can
 take a particle's energy below zero (-1e-9) where the viscosity switches on.  The conductivity stays off: it halves the pressure blip of a contact
 and lifts the density at Noh's centre, but smears contacts (Sod's L1 +36 %
-at 0.5).  ``sharp`` is ``best`` with Wendland's C4 kernel at h = 1.6
-spacings and a softer viscosity (beta 0.5, eta 0.3): closer to the exact
-solution on Noh (all three geometries), planar Sod, the blast waves and
-Guderley, worse on the spherical Sod tube, and the neighbouring
+at 0.5).  The viscosity switch stays off: on ``best`` it brings both Sod tubes
+closer but the blast waves 15 % further from the reference.  ``sharp`` is
+``best`` with Wendland's C4 kernel at h = 1.6 spacings, a softer viscosity
+(beta 0.5, eta 0.3) and the viscosity switch (floor 0.1): closer to the
+exact solution on Noh (all three geometries), planar Sod, the blast waves
+and Guderley, worse on the spherical Sod tube, and the neighbouring
 viscosities (beta 0.25 or 1 with eta 0.3) break Guderley's reflected shock
 at the centre, so it is offered, not the default.  Write a value as the field's type (2.0, not 2, for a float).
 """
@@ -45,6 +47,8 @@ VALUES = {
         "sph.viscosity": "paper",        # Kuropatenko's, on the jump of w = r^nu u
         "sph.energy": "standard",        # eq. (4)
         "sph.conductivity": 0.0,
+        "sph.switch_floor": 1.0,         # no viscosity switch
+        "sph.switch_decay": 0.1,
         "time.integrator": "euler",      # the explicit step, r moved with the new velocity
     },
     "classic": {
@@ -60,6 +64,8 @@ VALUES = {
         "sph.viscosity": "paper",
         "sph.energy": "standard",
         "sph.conductivity": 0.0,
+        "sph.switch_floor": 1.0,
+        "sph.switch_decay": 0.1,
         "time.integrator": "leapfrog",
     },
 }
@@ -71,11 +77,13 @@ VALUES["best"] = {
     # sph.energy stays standard: the compatible update can take cold gas below zero (docs/engine.md, 7)
 }
 
-# sharp: best with the kernel, h and viscosity of the measurements of docs/engine.md (section 7.1)
+# sharp: best with the kernel, h and viscosity of the measurements of docs/engine.md (section 7.1), and the
+# viscosity switch (section 7.2)
 VALUES["sharp"] = {
     **VALUES["best"],
     "sph.kernel": "wendland_c4",
     "sph.h_factor": 1.6,
     "sph.beta": 0.5,
     "sph.eta": 0.3,
+    "sph.switch_floor": 0.1,
 }

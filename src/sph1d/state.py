@@ -15,6 +15,8 @@ c      sound_speed                  sound speed (from the EOS)
 m      mass                         mass per unit area (nu = 0), per radian and
                                     unit length (nu = 1), per steradian (nu = 2)
 h      smoothing_length             smoothing length; the kernel support is 2h
+s      viscosity_switch             factor of the artificial viscosity, in [sph.switch_floor, 1]
+                                    (1 everywhere without the switch)
 mu     (linear mass)                m / r^nu, the mass of a planar slab
 w      (flux variable)              r^nu u
 t      time                         time
@@ -36,6 +38,7 @@ STANDARD_NAMES = {
     "c": "sound_speed",
     "m": "mass",
     "h": "smoothing_length",
+    "s": "viscosity_switch",
 }
 
 
@@ -52,6 +55,11 @@ class ParticleState:
     c: np.ndarray
     m: np.ndarray
     h: np.ndarray
+    s: np.ndarray | None = None  # None: 1 everywhere (no switch)
+
+    def __post_init__(self):
+        if self.s is None:
+            self.s = np.ones(np.shape(self.r))
 
     @property
     def n(self) -> int:
@@ -75,6 +83,7 @@ class ParticleState:
     sound_speed = property(lambda self: self.c)
     mass = property(lambda self: self.m)
     smoothing_length = property(lambda self: self.h)
+    viscosity_switch = property(lambda self: self.s)
 
     def total_mass(self) -> float:
         """sum_i m_i (per unit angle)."""

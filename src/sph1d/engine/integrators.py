@@ -14,7 +14,9 @@ Contract of an integrator (a class with no state of its own):
 3. it never modifies ``state`` in place.
 
 The state vector is (r, u, e, rho); dr/dt = u + drift (XSPH), the other
-rates come from :meth:`sph1d.engine.scheme.SPHScheme.rates`.  With summation
+rates come from :meth:`sph1d.engine.scheme.SPHScheme.rates`.  The viscosity
+switch s is advanced over each step from the rates at its start
+(:meth:`sph1d.engine.scheme.SPHScheme.switched`).  With summation
 density rho is recomputed from positions and its integrated value unused.
 The registry is bound to the names of :data:`sph1d.names.INTEGRATORS`; the
 fused step (:mod:`sph1d.sph.fused`) does the same arithmetic as ``euler``
@@ -47,6 +49,7 @@ class Euler:
         new.e = state.e + dt * rates.de
         new.rho = state.rho + dt * rates.drho
         new.r = state.r + dt * (new.u + rates.drift)
+        new.s = scheme.switched(state, rates, dt)
         scheme.through_centre(new.r, new.u)
         new_rates = scheme.rates(new)
         return new, new_rates, (dt * rates.power_left, dt * rates.power_right)
@@ -78,6 +81,7 @@ class Leapfrog:
         new.t = state.t + dt
         new.r = state.r + dt * (u_half + rates.drift)
         new.u = u_half + half * rates.du
+        new.s = scheme.switched(state, rates, dt)
         scheme.through_centre(new.r, u_half, new.u)
         new.e = e_half + half * rates.de
         new.rho = rho_half + half * rates.drho
@@ -109,6 +113,7 @@ class RK2:
         trial.u = state.u + dt * rates.du
         trial.e = state.e + dt * rates.de
         trial.rho = state.rho + dt * rates.drho
+        trial.s = scheme.switched(state, rates, dt)  # exact for the rates frozen over the step: also new.s
         scheme.through_centre(trial.r, trial.u)
         trial_rates = scheme.rates(trial)
         new = state.copy()
@@ -117,6 +122,7 @@ class RK2:
         new.u = state.u + half * (rates.du + trial_rates.du)
         new.e = state.e + half * (rates.de + trial_rates.de)
         new.rho = state.rho + half * (rates.drho + trial_rates.drho)
+        new.s = trial.s
         scheme.through_centre(new.r, new.u)
         new_rates = scheme.rates(new)
         work = (half * (rates.power_left + trial_rates.power_left), half * (rates.power_right + trial_rates.power_right))

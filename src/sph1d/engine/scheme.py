@@ -195,6 +195,17 @@ class SPHScheme:
             )
         return X, first
 
+    def switched(self, state: ParticleState, rates: Rates, dt: float) -> np.ndarray:
+        """The viscosity switch after a step dt from ``state`` with its ``rates`` (sph.physics.switched)."""
+        if self.record.switch_floor >= 1.0:
+            return state.s.copy()
+        S = np.array([getattr(state, name) for name in STATE_ROWS])
+        Q = np.zeros((QRHO + 1, state.n))
+        Q[QRHO] = rates.compression
+        s = np.empty(state.n)
+        fused.switch_after(tuple(self.record), float(dt), S, Q, s)
+        return s
+
     def through_centre(self, r: np.ndarray, *velocities: np.ndarray) -> None:
         """Reflect, in place, shells that moved through the centre: r -> -r, u -> -u (one or two velocities).
 

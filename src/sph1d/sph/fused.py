@@ -43,10 +43,10 @@ from sph1d.sph.ghosts import fill_fields, fill_geometry, fill_ghosts, wall_neede
 from sph1d.sph.layout import (
     AT_SIGNAL, CLOSE_LEFT, CLOSE_RIGHT, DT_SIGNAL, GHOSTS_LEFT, GHOSTS_RIGHT, GROW, HE, HU, KICK_LEFT, KICK_RIGHT,
     MIRROR, NOT_ORDERED, NX, OFFSETS_NEEDED, OK, POWER_LEFT, POWER_RIGHT, QE, QEK, QEO, QU, QV, QX, QRHO, SE, SH, SP,
-    SM, SR, SRHO, STEP_REPORT, SU, SUSPECT, TACC, TCOMP, TSIG, WALL_TOO_CLOSE, Ends, Scheme,
+    SC, SM, SR, SRHO, SS, STEP_REPORT, SU, SUSPECT, TACC, TCOMP, TSIG, WALL_TOO_CLOSE, Ends, Scheme,
 )
 from sph1d.sph.neighbours import offsets_needed, own_reach, spans
-from sph1d.sph.physics import checks, limits, spacing_h, through_centre
+from sph1d.sph.physics import checks, limits, spacing_h, switched, through_centre
 from sph1d.sph.tiles import COMPATIBLE, SPAN_OFFSETS, TILE, kept_kernels, tile_density, tile_rates
 from sph1d.sph.variants import ENERGY, NU, specialised
 
@@ -101,6 +101,7 @@ def kick_drift(P, dt, S0, Q0, S1, H, lo, hi):
 
     Leapfrog (kick-drift-kick): H holds u and e after the half kick, S1 the
     drifted positions and the predicted u, e; Euler: S1 is the new state.
+    Both: S1's viscosity switch is that at the step's end.
     (rho is not updated: with summation density its rate is zero and the
     evaluation sets it; m is constant and both buffers hold it.)
     """
@@ -139,6 +140,19 @@ def kick_drift(P, dt, S0, Q0, S1, H, lo, hi):
     else:
         for i in range(lo, hi):
             S1[SR, i] = np.nan
+    switch_step(P, dt, S0, Q0, S1[SS], lo, hi)
+
+
+@njit(cache=True, error_model="numpy")
+def switch_step(P, dt, S0, Q0, s, lo, hi):
+    """The viscosity switch after the step dt into s[lo:hi], from the state S0 and rates Q0 at its start
+    (physics.switched; s = S0's where there is no switch)."""
+    if P.switch_floor < 1.0:
+        for i in range(lo, hi):
+            s[i] = switched(P, S0[SS, i], Q0[QRHO, i], S0[SRHO, i], S0[SH, i], S0[SC, i], dt)
+    else:
+        for i in range(lo, hi):
+            s[i] = S0[SS, i]
 
 
 @njit(cache=True, error_model="numpy")
@@ -396,6 +410,12 @@ def fused_step(constants, parallel: bool):
     """:func:`_fused_step` compiled for the loop constants of a run (sph.variants), on threads if ``parallel``."""
     return specialised(_fused_step, constants, name="fused_step_parallel" if parallel else "fused_step",
                        parallel=parallel)
+
+
+@njit(cache=True, error_model="numpy")
+def switch_after(scheme, dt, S, Q, s):
+    """The viscosity switch of every particle after dt into s (:func:`switch_step`, for the plain path)."""
+    switch_step(Scheme(*scheme), dt, S, Q, s, np.int64(0), S.shape[1])
 
 
 @njit(cache=True, error_model="numpy")

@@ -28,7 +28,8 @@ from numba import njit
 
 from sph1d.sph.kernels import power
 from sph1d.sph.layout import (
-    MIRROR, NX, PERIODIC, SC, SE, SH, SM, SP, SR, SRHO, SU, XA, XC, XE, XH, XM, XMU, XP, XR, XRHO, XRNU, XU, XW,
+    MIRROR, NX, PERIODIC, SC, SE, SH, SM, SP, SR, SRHO, SS, SU,
+    XA, XC, XE, XH, XM, XMU, XP, XR, XRHO, XRNU, XS, XU, XW,
 )
 from sph1d.sph.variants import NU
 
@@ -85,6 +86,7 @@ def _mirror(X, S, k, slot, nu, x_wall, u_wall):
     X[XC, slot] = S[SC, k]
     X[XH, slot] = S[SH, k]
     X[XE, slot] = S[SE, k]
+    X[XS, slot] = S[SS, k]
     if nu == 0:
         X[XU, slot] = 2.0 * u_wall - S[SU, k]
         X[XM, slot] = S[SM, k]
@@ -105,6 +107,7 @@ def _shift(X, S, k, slot, shift):
     X[XH, slot] = S[SH, k]
     X[XM, slot] = S[SM, k]
     X[XE, slot] = S[SE, k]
+    X[XS, slot] = S[SS, k]
 
 
 @njit(cache=True, error_model="numpy")
@@ -148,7 +151,7 @@ def fill_geometry(X, S, n_left, nu, lo, hi):
 
 @njit(cache=True, error_model="numpy")
 def fill_fields(X, S, n_left, lo, hi):
-    """Copy u, rho, p, c, e of the real particles lo..hi-1 into X, with p / rho^2 and r^nu u."""
+    """Copy u, rho, p, c, e, s of the real particles lo..hi-1 into X, with p / rho^2 and r^nu u."""
     for i in range(lo, hi):
         x = n_left + i
         u = S[SU, i]
@@ -159,6 +162,7 @@ def fill_fields(X, S, n_left, lo, hi):
         X[XP, x] = p
         X[XC, x] = S[SC, i]
         X[XE, x] = S[SE, i]
+        X[XS, x] = S[SS, i]
         X[XA, x] = p / (rho * rho)
         X[XW, x] = X[XRNU, x] * u
 

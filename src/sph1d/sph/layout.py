@@ -69,8 +69,8 @@ MIRROR = 1  # a wall or a piston
 PERIODIC = 2
 
 # rows of a state array S: the fields of ParticleState, in its order
-SR, SU, SE, SRHO, SP, SC, SM, SH = range(8)
-STATE_ROWS = ("r", "u", "e", "rho", "p", "c", "m", "h")
+SR, SU, SE, SRHO, SP, SC, SM, SH, SS = range(9)
+STATE_ROWS = ("r", "u", "e", "rho", "p", "c", "m", "h", "s")
 # rows of a rates array Q (QRHO: the SPH estimate of drho/dt, eq. 2, also under summation density); the
 # compatible energy update (sph.energy = "compatible", sph.fused) adds: QS, the coefficient s_i of u_i in de_i
 # (sum_j s_ij); QEO, QEK: de_i of the next opening kick, QEO + (its centred-velocity shift) QEK; QKL, QKR:
@@ -79,8 +79,8 @@ QRHO, QU, QE, QX, QV, QPL, QPR, QS, QEO, QEK, QKL, QKR = range(12)
 RATE_ROWS = ("compression", "du", "de", "drift", "vsig", "power_left", "power_right",
              "de_du", "de_open", "de_kick", "kick_left", "kick_right")
 # rows of the packed, ghost-extended array X (left ghosts, the real particles, right ghosts)
-XR, XU, XRHO, XP, XC, XH, XM, XA, XRNU, XW, XMU, XE = range(12)
-NX = 12  # ... r, u, rho, p, c, h, m, a = p / rho^2, r^nu, w = r^nu u, mu = m / r^nu, e
+XR, XU, XRHO, XP, XC, XH, XM, XA, XRNU, XW, XMU, XE, XS = range(13)
+NX = 13  # ... r, u, rho, p, c, h, m, a = p / rho^2, r^nu, w = r^nu u, mu = m / r^nu, e, s (the viscosity switch)
 # rows of the half-step array H of the leapfrog
 HU, HE = range(2)  # u and e after the opening kick
 # rows of the time-step limits T, in the order of the criteria

@@ -39,10 +39,14 @@ by the semi-discrete scheme in every geometry.
 
 Artificial viscosity (Kuropatenko, in the paper's form)::
 
-    Pi_ij = (-alpha c_ij mu_ij + beta mu_ij^2) / rho_ij   if (w_i - w_j)(r_i - r_j) < 0
+    Pi_ij = s_ij (-alpha c_ij mu_ij + beta mu_ij^2) / rho_ij   if (w_i - w_j)(r_i - r_j) < 0
     mu_ij = h_ij (w_i - w_j)(r_i - r_j) / (rbar_ij^nu ((r_i - r_j)^2 + eta^2 h_ij^2))
 
-with pair means c_ij, rho_ij, rbar_ij.  For a pair that uses the averaged
+with pair means c_ij, rho_ij, rbar_ij, s_ij.  s_i is each particle's
+viscosity switch (Morris & Monaghan 1997, :func:`switched`): 1 without it;
+with ``switch_floor`` < 1 it decays toward that floor where the gas is not
+compressed and rises toward 1 where it is.  The signal speed keeps the
+full alpha and beta, so that the time step does not depend on the switch.  For a pair that uses the averaged
 kernel, "approaching" means that the pair's mutual density grows,
 u_i dK/dr_i + u_j dK/dr_j > 0, which makes its viscous heating
 (Pi/2)(u_i dK/dr_i + u_j dK/dr_j) positive; the paper's criterion on w does
@@ -115,7 +119,7 @@ from sph1d.names import FORMULATIONS, VISCOSITIES
 from sph1d.sph.averaged import averaged_kernel
 from sph1d.sph.kernels import SIGMA, power, shape
 from sph1d.sph.layout import (
-    NEGATIVE_ENERGY, NOT_FINITE, NOT_POSITIVE, XA, XC, XE, XH, XM, XMU, XP, XR, XRHO, XRNU, XU, XW,
+    NEGATIVE_ENERGY, NOT_FINITE, NOT_POSITIVE, XA, XC, XE, XH, XM, XMU, XP, XR, XRHO, XRNU, XS, XU, XW,
 )
 from sph1d.sph.variants import FORMULATION, KERNEL, NU
 
@@ -166,9 +170,29 @@ def conduction(P, p, rhoij, grad):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def viscosity(P, mu, cij, rhoij):
-    """Pi_ij = (-alpha c_ij mu_ij + beta mu_ij^2) / rho_ij."""
-    return (-P.alpha * cij * mu + P.beta * mu * mu) / rhoij
+def viscosity(P, mu, cij, rhoij, sij):
+    """Pi_ij = s_ij (-alpha c_ij mu_ij + beta mu_ij^2) / rho_ij, s_ij = (s_i + s_j) / 2 the pair's viscosity switch."""
+    return sij * ((-P.alpha * cij * mu + P.beta * mu * mu) / rhoij)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def switched(P, s, compression, rho, h, c, dt):
+    """The viscosity switch s of a particle after dt (Morris & Monaghan 1997, with the source of Rosswog 2000)::
+
+        ds/dt = -(s - s_min) / tau + S (1 - s),   tau = h / (l c),   S = max(-div u, 0) = max(drho/dt / rho, 0)
+
+    (s_min = ``switch_floor``, l = ``switch_decay``), solved exactly with tau and S frozen over the step:
+    s -> s_eq + (s - s_eq) exp(-(1/tau + S) dt), s_eq = (s_min/tau + S) / (1/tau + S), except that s
+    below s_eq rises to it at once (as Cullen & Dehnen 2010 raise alpha to their local value): a shock
+    meets its full viscosity when it arrives, and s decays to s_min within a few tau behind it.
+    """
+    decay = P.switch_decay * c / h
+    source = max(compression / rho, 0.0)
+    rate = decay + source
+    if not (rate > 0.0) or dt == 0.0:  # cold gas at rest, or no time: s stays (to the bit)
+        return s
+    target = (P.switch_floor * decay + source) / rate
+    return max(target, target + (s - target) * math.exp(-rate * dt))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -220,6 +244,7 @@ class Pair(NamedTuple):
     mj: float  # mass per unit angle
     mu_j: float  # linear mass m / r^nu
     rnu_j: float  # r_j^nu
+    sij: float  # the pair's viscosity switch (s_i + s_j) / 2
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -232,7 +257,7 @@ def load_pair(X, i, j, nu):
     """
     return Pair(X[XR, i], X[XR, j], X[XH, i], X[XH, j], X[XU, i], X[XU, j], X[XW, i], X[XW, j], X[XC, i], X[XC, j],
                 X[XRHO, i], X[XRHO, j], X[XA, i], X[XA, j], X[XP, i], X[XP, j], X[XE, i], X[XE, j], X[XM, j],
-                X[XMU, j], 1.0 if nu == 0 else X[XRNU, j])
+                X[XMU, j], 1.0 if nu == 0 else X[XRNU, j], 0.5 * (X[XS, i] + X[XS, j]))
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -269,7 +294,7 @@ def classical_terms(p, P, v, nu, kind):
     rbar_nu = power(0.5 * (p.ri + p.rj), nu)
     mu = pair_mu(P, d, hij, dw, p.ui - p.uj, rbar_nu) if dw * d < 0.0 else 0.0
     approaching = mu < 0.0
-    visc = viscosity(P, mu, cij, rhoij) if approaching else 0.0
+    visc = viscosity(P, mu, cij, rhoij, p.sij) if approaching else 0.0
     v = raised(v, viscous_signal(P, p.ci, mu), near and approaching)
     g = SIGMA[kind, 0] * df / (hij * hij)
     dwdr = g if d >= 0.0 else -g
@@ -306,7 +331,7 @@ def averaged_terms(p, P, v, same, nu, kind, k_i, k_j):
                 mu *= shape(kind, 1, 2.0 * ri / hij)[0] / shape(kind, 1, 0.0)[0]
         else:
             mu = pair_mu(P, d, hij, dw, p.ui - p.uj, power(0.5 * (ri + p.rj), nu))
-        visc = viscosity(P, mu, cij, rhoij)
+        visc = viscosity(P, mu, cij, rhoij, p.sij)
         v = raised(v, viscous_signal(P, p.ci, mu), near and mu < 0.0)
     t_rho = p.mj * div
     heat, vc = conduction(P, p, rhoij, -0.5 * p.mj * abs(k_i - k_j))

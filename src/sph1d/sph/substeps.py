@@ -51,12 +51,12 @@ import numpy as np
 from numba import njit, prange
 
 from sph1d.sph.eos import eos_rows
-from sph1d.sph.fused import end_gaps, spacing_lengths
+from sph1d.sph.fused import end_gaps, spacing_lengths, switch_step
 from sph1d.sph.ghosts import fill_fields, fill_geometry, fill_ghosts, wall_needed, wall_reach
 from sph1d.sph.layout import (
     ACTIVE, CLEV, COLLAPSE, COLLAPSED_AT, CT0, CT1, CTB, DR, DV, FINEST, FINEST_LEVEL, GROW, HE, HU, LAST_RING,
     RATE_ROWS, LAST_TICK, MIRROR, NEED_LEFT, NEED_RIGHT, NEXT_TICK, NOT_ORDERED, NX, OK, QE, QPL, QPR, QRHO, QU, QV, QX,
-    RING, SE, SH, SM, SP, SR, SRHO, SU, SUBSTEP_REPORT, SUBSTEPS, SUSPECT, TOTAL_LEFT, TOTAL_RIGHT, UPDATES,
+    RING, SE, SH, SM, SP, SR, SRHO, SS, STATE_ROWS, SU, SUBSTEP_REPORT, SUBSTEPS, SUSPECT, TOTAL_LEFT, TOTAL_RIGHT, UPDATES,
     WALL_TOO_CLOSE, WORK_LEFT, WORK_RIGHT, XR, Clock, Ends, Scheme,
 )
 from sph1d.sph.neighbours import offsets_needed, own_reach, spans
@@ -75,12 +75,12 @@ ACTIVE_CHUNK, DENSITY_RING, GEOMETRY_RING, POSITION_RING = 1, 2, 3, 4
 class BlockWork(NamedTuple):
     """The arrays of the block steps, allocated once per run (:func:`block_work`)."""
 
-    S: np.ndarray  # (8, n): every particle at the end of its last step
+    S: np.ndarray  # (state rows, n): every particle at the end of its last step
     Q: np.ndarray  # (rate rows, n): its rates there
     H: np.ndarray  # (2, n): u and e after its opening kick
     D: np.ndarray  # (2, n): its drift
     C: np.ndarray  # (4, chunks) int: the chunks' ticks and levels (rows CT0, CT1, CTB, CLEV)
-    E: np.ndarray  # (8, n): the particles at the present tick
+    E: np.ndarray  # (state rows, n): the particles at the present tick
     QN: np.ndarray  # (rate rows, n): the new rates of the active chunks
     X: np.ndarray  # (NX, n + room for ghosts): packed and ghost-extended
     reach: np.ndarray  # (width of X,) int
@@ -97,8 +97,8 @@ def block_work(n: int, chunk: int, ghosts: int, kernels: bool = False) -> BlockW
     nc = (n + chunk - 1) // chunk
     width = n + 2 * ghosts
     return BlockWork(
-        S=np.zeros((8, n)), Q=np.zeros((len(RATE_ROWS), n)), H=np.zeros((2, n)), D=np.zeros((2, n)),
-        C=np.zeros((4, nc), dtype=np.int64), E=np.zeros((8, n)), QN=np.zeros((len(RATE_ROWS), n)),
+        S=np.zeros((len(STATE_ROWS), n)), Q=np.zeros((len(RATE_ROWS), n)), H=np.zeros((2, n)), D=np.zeros((2, n)),
+        C=np.zeros((4, nc), dtype=np.int64), E=np.zeros((len(STATE_ROWS), n)), QN=np.zeros((len(RATE_ROWS), n)),
         X=np.zeros((NX, width)), reach=np.zeros(width, dtype=np.int64), levels=np.zeros(nc, dtype=np.int64),
         marks=np.zeros(nc, dtype=np.int64), report=np.zeros(SUBSTEP_REPORT), pairs=np.zeros((1, 0)),
         K=kept_kernels(width, kernels),
@@ -138,13 +138,15 @@ def chunk_range(c, n, chunk):
 
 
 @njit(cache=True, error_model="numpy")
-def predict(W, tau, dtick, c, n, chunk, active):
-    """Positions at tick tau and the predicted u, e of chunk c into E (m too)."""
+def predict(W, P, tau, dtick, c, n, chunk, active):
+    """Positions at tick tau and the predicted u, e of chunk c into E (m too), and its viscosity switch
+    there (from the step's start, as the global step takes it: sph.fused.switch_step)."""
     S, Q, H, D, C, E = W.S, W.Q, W.H, W.D, W.C, W.E
     lo, hi = chunk_range(c, n, chunk)
     since = (tau - C[CTB, c]) * dtick
     half = 0.5 * ((C[CT1, c] - C[CT0, c]) * dtick)
     ahead = (tau - C[CT0, c]) * dtick - half  # time past the middle of the step
+    switch_step(P, (tau - C[CT0, c]) * dtick, S, Q, E[SS], lo, hi)
     for i in range(lo, hi):
         E[SR, i] = D[DR, i] + since * D[DV, i]
         E[SM, i] = S[SM, i]
@@ -295,7 +297,7 @@ def _block_substep(work, scheme, ends_now, eos_params, clock):
         _mark_rings(marks, ring)
         for c in range(nc):
             if marks[c] > 0:
-                predict(W, tau, dtick, c, n, chunk, marks[c] == ACTIVE_CHUNK)
+                predict(W, P, tau, dtick, c, n, chunk, marks[c] == ACTIVE_CHUNK)
         r = E[SR]
         if P.centre and r[0] < 0.0 and marks[0] == ACTIVE_CHUNK:  # as the leapfrog does, before h
             _reflect(W, min(chunk, n))
@@ -496,6 +498,7 @@ def _chunk_close(W, P, eos_params, p, c, lo, hi, g, n_left, nx, dtick, into):
         S[SE, i] = H[HE, i] + half * QN[QE, i]
         S[SRHO, i] = E[SRHO, i]
         S[SH, i] = E[SH, i]
+        S[SS, i] = E[SS, i]
         for row in range(QN.shape[0]):
             Q[row, i] = QN[row, i]
     sums[0, p] = work_left
