@@ -90,13 +90,16 @@ classical_planar = variants.specialised(tiles._classical_offset, variants.loop_c
 classical_sphere = variants.specialised(tiles._classical_offset, variants.loop_constants(sphere))
 # trees from 2026-12-18 on keep the sphere's kernels from the density to the rates (K, row k: the pairs (i, i + k))
 KEPT = "K" in inspect.signature(tiles._averaged_offset.py_func).parameters
+# and from 2026-12-18 on the averaged pairs read a loop constant (the viscosity switch): the run's copy
+averaged_offset = (variants.specialised(tiles._averaged_offset, variants.loop_constants(sphere))
+                   if variants.reads(tiles._averaged_offset) else tiles._averaged_offset)
 if KEPT:
     @njit(error_model="numpy")
     def shell(X, Q, K, spans, lo, hi, P):
-        tiles._averaged_offset(X, Q, K, 0, lo, hi, 1, P, False, False)
+        averaged_offset(X, Q, K, 0, lo, hi, 1, P, False, False)
     @njit(error_model="numpy")
     def shell_xsph(X, Q, K, spans, lo, hi, P):
-        tiles._averaged_offset(X, Q, K, 0, lo, hi, 1, P, False, True)
+        averaged_offset(X, Q, K, 0, lo, hi, 1, P, False, True)
     @njit(error_model="numpy")
     def density(X, rho, K, spans, lo, hi, P):
         tiles._averaged_density_tile(X, rho, K, spans, 0, lo, hi, 4)

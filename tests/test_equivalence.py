@@ -64,22 +64,23 @@ def _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph, visc
 DEFAULT_KERNEL = sph1d.default_config("custom").sph.kernel
 
 
-def _by_default(stepper, nu, kernel, formulation) -> bool:
+def _by_default(stepper, nu, kernel, formulation, switch) -> bool:
     """Whether a case runs on ``stepper`` by default (the rest with -m slow): the default kernel, and on block
-    steps planar or in a sphere with the formulation of the default schemes (Omang's; every planar pair is
-    classical).  Each kernel, geometry and formulation is a variant of the loops to compile (sph.variants),
-    up to two minutes each here; the other kernels take the paths of the default one through the loops but
-    for the cubic spline's vectorised averaged pairs, and the cylinder's block steps are the sphere's with
-    the ring kernel (the default problem on block steps, the point explosion, is spherical)."""
-    if stepper is BlockStepper:
+    steps or with the viscosity switch planar or in a sphere with the formulation of the default schemes
+    (Omang's; every planar pair is classical).  Each kernel, geometry, formulation and the switch is a variant
+    of the loops to compile (sph.variants), up to two minutes each here; the other kernels take the paths of
+    the default one through the loops but for the cubic spline's vectorised averaged pairs, the cylinder's
+    block steps are the sphere's with the ring kernel (the default problem on block steps, the point
+    explosion, is spherical), and the switch reads one more row in the same pair terms everywhere."""
+    if stepper is BlockStepper or switch < 1.0:
         return kernel == DEFAULT_KERNEL and (nu == 0 or (nu == 2 and formulation == "omang"))
     return kernel == DEFAULT_KERNEL
 
 
 def _generate():
     """Every accepted combination, as (nu, overrides, id, the steppers that can run it, the kernel, the
-    formulation); EOS, XSPH, viscosity, conductivity and the viscosity switch rotate so that each of their
-    values is paired with each path."""
+    formulation, the switch's floor); EOS, XSPH, viscosity, conductivity and the viscosity switch rotate so
+    that each of their values is paired with each path."""
     cases = []
     rotation = itertools.cycle(itertools.product(names.EOS, (0.0, 0.5), names.VISCOSITIES, (0.0, 1.0), (1.0, 0.2)))
     for nu, kernel, formulation, integrator, left, right in itertools.product(
@@ -95,16 +96,16 @@ def _generate():
             continue  # a combination the configuration refuses (e.g. a centre on the right)
         steppers = {stepper for stepper in (FusedStepper, BlockStepper) if _runs_on(stepper, config)}
         name = f"nu{nu}-{kernel}-{formulation}-{integrator}-{left}-{right}-{eos}-{viscosity}-c{conductivity}-s{switch}"
-        cases.append((nu, overrides, name, steppers, kernel, formulation))
+        cases.append((nu, overrides, name, steppers, kernel, formulation, switch))
     return cases
 
 
 def _params(stepper=None):
     """The generated cases that ``stepper`` can run (all if None), marked slow where not run by default."""
     params = []
-    for nu, overrides, name, steppers, kernel, formulation in _GENERATED:
+    for nu, overrides, name, steppers, kernel, formulation, switch in _GENERATED:
         if stepper is None or stepper in steppers:
-            default = _by_default(stepper or FusedStepper, nu, kernel, formulation)
+            default = _by_default(stepper or FusedStepper, nu, kernel, formulation, switch)
             params.append(pytest.param(nu, overrides, id=name, marks=() if default else pytest.mark.slow))
     return params
 

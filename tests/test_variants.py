@@ -16,7 +16,8 @@ from sph1d.engine.simulation import Simulation
 from sph1d.sph import fused, gather, ghosts, tiles, variants
 from sph1d.sph.layout import XH, XR
 
-PLANAR = {"NU": 0, "KERNEL": 0, "FORMULATION": variants.PAPER, "ENERGY": variants.STANDARD, "VECTOR": True}
+PLANAR = {"NU": 0, "KERNEL": 0, "FORMULATION": variants.PAPER, "ENERGY": variants.STANDARD, "VECTOR": True,
+          "SWITCH": False}
 
 
 def test_what_each_loop_reads():
@@ -38,6 +39,9 @@ def test_copies_are_named_after_the_constants_they_read():
     sphere = dict(PLANAR, NU=2, FORMULATION=variants.FORMULATIONS.code("omang"))
     names = {variants.specialised(gather.gather_density, c).py_func.__qualname__ for c in (PLANAR, sphere)}
     assert names == {"gather_density__nu0_cubic_paper", "gather_density__nu2_cubic_omang"}
+    # the viscosity switch adds to the name of what reads it, its absence nothing
+    switched = {variants.specialised(gather.gather_rates, dict(sphere, SWITCH=on)).py_func.__qualname__ for on in (0, 1)}
+    assert switched == {"gather_rates__nu2_cubic_omang_standard", "gather_rates__nu2_cubic_omang_standard_switch"}
     # a constant it does not read is not in the name: the ghosts are the same for every kernel
     assert variants.specialised(ghosts.pack, dict(PLANAR, KERNEL=3)) is variants.specialised(ghosts.pack, PLANAR)
 

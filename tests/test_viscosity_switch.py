@@ -123,9 +123,11 @@ def test_the_switched_viscosity_conserves_energy_pair_by_pair(nu, formulation):
 
 
 @pytest.mark.parametrize("problem,nu,overrides", [
-    ("sod", 0, ()),
+    # the plane and the point explosion with -m slow: each is a variant of the loops to compile for these
+    # tests alone (the pairs are those of the sphere's case, which also has the centre and a piston)
+    pytest.param("sod", 0, (), marks=pytest.mark.slow),
     ("noh", 2, ()),
-    ("sedov", 2, ("time.stepping=global", "time.t_end=0.05")),
+    pytest.param("sedov", 2, ("time.stepping=global", "time.t_end=0.05"), marks=pytest.mark.slow),
 ])
 def test_the_compatible_update_keeps_energy_to_round_off_with_the_switch(problem, nu, overrides):
     config = sph1d.load_config(problem, nu=nu, n=200, overrides=["sph.energy=compatible", "problem.compare=none",

@@ -121,7 +121,7 @@ from sph1d.sph.kernels import SIGMA, power, shape
 from sph1d.sph.layout import (
     NEGATIVE_ENERGY, NOT_FINITE, NOT_POSITIVE, XA, XC, XE, XH, XM, XMU, XP, XR, XRHO, XRNU, XS, XU, XW,
 )
-from sph1d.sph.variants import FORMULATION, KERNEL, NU
+from sph1d.sph.variants import FORMULATION, KERNEL, NU, SWITCH
 
 PAPER = FORMULATIONS.code("paper")
 OMANG = FORMULATIONS.code("omang")
@@ -249,7 +249,8 @@ class Pair(NamedTuple):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def load_pair(X, i, j, nu):
-    """The :class:`Pair` of particles i and j of X (``nu`` a literal where it can be: r^nu = 1 for nu = 0).
+    """The :class:`Pair` of particles i and j of X (``nu`` a literal where it can be: r^nu = 1 for nu = 0;
+    s_ij = 1 without the viscosity switch, whose rows the pairs then do not read).
 
     Only the loops read X; the functions below take the pair's scalars (an
     inlined function that reads an array inside another inlined function
@@ -257,7 +258,7 @@ def load_pair(X, i, j, nu):
     """
     return Pair(X[XR, i], X[XR, j], X[XH, i], X[XH, j], X[XU, i], X[XU, j], X[XW, i], X[XW, j], X[XC, i], X[XC, j],
                 X[XRHO, i], X[XRHO, j], X[XA, i], X[XA, j], X[XP, i], X[XP, j], X[XE, i], X[XE, j], X[XM, j],
-                X[XMU, j], 1.0 if nu == 0 else X[XRNU, j], 0.5 * (X[XS, i] + X[XS, j]))
+                X[XMU, j], 1.0 if nu == 0 else X[XRNU, j], 0.5 * (X[XS, i] + X[XS, j]) if SWITCH else 1.0)
 
 
 @njit(cache=True, error_model="numpy", inline="always")

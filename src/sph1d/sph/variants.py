@@ -1,8 +1,9 @@
 """The compiled loops of one run: its choices of code bound as constants, serially or with threads.
 
-A run's geometry, kernel, formulation, energy update and pair-loop style
-never change while it runs.  The loops read them as the globals ``NU``,
-``KERNEL``, ``FORMULATION``, ``ENERGY`` and ``VECTOR`` (imported from here,
+A run's geometry, kernel, formulation, energy update, pair-loop style and
+whether it has the viscosity switch never change while it runs.  The loops
+read them as the globals ``NU``, ``KERNEL``, ``FORMULATION``, ``ENERGY``,
+``VECTOR`` and ``SWITCH`` (imported from here,
 where they are unbound), and :func:`specialised` compiles a copy of a loop,
 and of every compiled function it calls that reads them, with the run's
 values bound to those names.  numba drops the branches of the other choices
@@ -14,7 +15,8 @@ the constants is compiled once and shared by every run.
 
 numba names its cache files after a function's qualified name and does not
 look at its globals, so each copy is named after the constants it reads,
-e.g. ``tile_rates__nu2_cubic_omang_standard_vector``.  The copies of one
+e.g. ``tile_rates__nu2_cubic_omang_standard_vector`` (and ``_switch`` with the
+switch; without it the name stays).  The copies of one
 function compute the same numbers bit for bit as long as they take the
 same branches: every tile or chunk of a threaded loop writes only its own
 entries, and what is summed over them is summed afterwards, in order.
@@ -32,7 +34,7 @@ from sph1d.names import ENERGIES, FORMULATIONS, KERNELS
 from sph1d.sph.layout import Scheme
 
 #: the loop constants, in the order of a copy's name
-CONSTANTS = ("NU", "KERNEL", "FORMULATION", "ENERGY", "VECTOR")
+CONSTANTS = ("NU", "KERNEL", "FORMULATION", "ENERGY", "VECTOR", "SWITCH")
 
 
 class _Unbound:
@@ -43,7 +45,7 @@ class _Unbound:
         return "<unbound loop constant>"
 
 
-NU = KERNEL = FORMULATION = ENERGY = VECTOR = _Unbound()
+NU = KERNEL = FORMULATION = ENERGY = VECTOR = SWITCH = _Unbound()
 
 PAPER = FORMULATIONS.code("paper")
 COMPATIBLE = ENERGIES.code("compatible")
@@ -55,7 +57,11 @@ def loop_constants(record) -> dict[str, int | bool]:
 
     Choices that make no difference are made equal so that runs share their
     code: a planar run has no formulation (every pair is classical), and
-    every energy update but the compatible one is the standard one.
+    every energy update but the compatible one is the standard one.  Without
+    the viscosity switch (``switch_floor`` = 1) the pairs do not read the
+    particles' factors s (all 1): the extra loads cost the sphere's averaged
+    pairs with XSPH their SIMD code (8.7 against 24.5 ns a pair,
+    ``benchmarks/bench_kernels.py``).
     """
     P = Scheme(*record)
     return {
@@ -64,6 +70,7 @@ def loop_constants(record) -> dict[str, int | bool]:
         "FORMULATION": int(P.formulation) if P.nu > 0 else PAPER,
         "ENERGY": COMPATIBLE if P.energy == COMPATIBLE else STANDARD,
         "VECTOR": bool(P.vector),
+        "SWITCH": bool(P.switch_floor < 1.0),
     }
 
 
@@ -111,8 +118,10 @@ def _label(name: str, bound: Mapping[str, int | bool]) -> str:
         "FORMULATION": FORMULATIONS.name,
         "ENERGY": ENERGIES.name,
         "VECTOR": lambda v: "vector" if v else "gather",
+        "SWITCH": lambda v: "switch" if v else "",
     }
-    return "__".join([name, "_".join(values[c](bound[c]) for c in CONSTANTS if c in bound)]) if bound else name
+    parts = [values[c](bound[c]) for c in CONSTANTS if c in bound]
+    return "__".join([name, "_".join(part for part in parts if part)]) if any(parts) else name
 
 
 _COPIES: dict = {}
