@@ -46,7 +46,8 @@ with pair means c_ij, rho_ij, rbar_ij, s_ij.  s_i is each particle's
 viscosity switch (Morris & Monaghan 1997, :func:`switched`): 1 without it;
 with ``switch_floor`` < 1 it decays toward that floor where the gas is not
 compressed and rises toward 1 where it is.  The signal speed keeps the
-full alpha and beta, so that the time step does not depend on the switch.  For a pair that uses the averaged
+full alpha and beta, so that the time step does not depend on the switch.
+For a pair that uses the averaged
 kernel, "approaching" means that the pair's mutual density grows,
 u_i dK/dr_i + u_j dK/dr_j > 0, which makes its viscous heating
 (Pi/2)(u_i dK/dr_i + u_j dK/dr_j) positive; the paper's criterion on w does
