@@ -196,6 +196,52 @@ def test_same_numbers_in_process_in_a_pool_and_on_dask(cluster):
         for executor in (inline, pool, dask):
             for got, expected in zip(executor.map(run_one, configs), alone):
                 assert np.array_equal(final_arrays(got), expected), executor.name
+            for got, expected in zip(executor.submit(run_one, configs).results(), alone):
+                assert np.array_equal(final_arrays(got), expected), executor.name
+
+
+def _mark(path):
+    path.write_text("ran")
+    return path.name
+
+
+def _die_once(path):
+    """Kill the worker process the first time, then return 7."""
+    if not path.exists():
+        path.write_text("died")
+        os._exit(3)
+    return 7
+
+
+def test_submitted_runs_start_at_once_on_the_workers_and_are_asked_for_later(tmp_path):
+    marks = [tmp_path / f"run{k}" for k in range(3)]
+    with LocalExecutor(2) as pool:
+        batch = pool.submit(_mark, marks)
+        deadline = time.monotonic() + 120
+        while not all(m.exists() for m in marks) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert all(m.exists() for m in marks)  # before results() was called
+        assert batch.results() == ["run0", "run1", "run2"]
+    with InlineExecutor() as inline:  # one process: the runs run when asked
+        marks = [tmp_path / "inline0"]
+        batch = inline.submit(_mark, marks)
+        assert not marks[0].exists()
+        assert batch.results() == ["inline0"] and marks[0].exists()
+
+
+def test_a_submitted_run_whose_worker_died_runs_again(tmp_path):
+    with LocalExecutor(2) as pool:
+        flag = tmp_path / "died"
+        assert pool.submit(_die_once, [flag]).results() == [7]
+        assert flag.read_text() == "died"
+        assert pool.map(_mark, [flag.with_name("after")]) == ["after"]  # the pool works on
+
+
+def test_a_submitted_run_that_fails_raises_its_error_when_asked():
+    with LocalExecutor(2) as pool:
+        batch = pool.submit(run_one, [small_sod(**{"particles.n": 2})])
+        with pytest.raises(sph1d.ConfigError, match="particles.n"):
+            batch.results()
 
 
 def test_sweep_through_the_scheduler_gives_the_local_rows(cluster, local_sweep, tmp_path):

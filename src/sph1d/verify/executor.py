@@ -11,7 +11,11 @@ an :class:`Executor` made by :func:`make_executor`:
   (``distributed``, the optional extra ``sph1d[dask]``).
 
 Each gives back an :class:`Outcome` per run as the runs finish (with a
-progress bar on a terminal).  An exception raised by a run comes back as a
+progress bar on a terminal), or, through :meth:`Executor.submit`, starts
+runs now and gives their values when asked (a :class:`Batch`), so that a
+study can hand over the runs of its later parts before it works on its
+first (``sph1d paper``: the point explosion's long run goes to a worker
+while this process computes the blast waves' reference).  An exception raised by a run comes back as a
 failed outcome with its type and message, never as the end of the study.
 Every worker calls ``warm`` once when it starts (a tiny run that loads or
 compiles the numba code), not once per run.  Local workers are forked from
@@ -128,6 +132,10 @@ class Executor:
         outcomes = sorted(self.outcomes(fn, items, label), key=lambda o: o.index)
         return [outcome.unwrap() for outcome in outcomes]
 
+    def submit(self, fn: Callable, items: Sequence, label: str = "runs") -> "Batch":
+        """Start ``fn(item)`` for every item now, beside whatever runs already (here: when asked)."""
+        return Batch(self, fn, list(items), label)
+
     def _outcomes(self, fn, items) -> Iterator[Outcome]:
         raise NotImplementedError
 
@@ -146,6 +154,68 @@ class Executor:
     def __exit__(self, *exc):
         self.close()
         return False
+
+
+class Batch:
+    """Runs handed to an executor ahead of their use: :meth:`results` is ``executor.map(fn, items)``.
+
+    This base runs them when asked (one process has nothing to put beside
+    the work of the moment); the pools start them at once.
+    """
+
+    def __init__(self, executor: Executor, fn: Callable, items: list, label: str):
+        self.executor, self.fn, self.items, self.label = executor, fn, items, label
+
+    def results(self) -> list:
+        """The values in the order of the items; the first failure is raised here."""
+        return self.executor.map(self.fn, self.items, self.label)
+
+
+class _PoolBatch(Batch):
+    """Runs submitted to a local process pool when the batch is made."""
+
+    def __init__(self, executor: "LocalExecutor", fn, items, label):
+        super().__init__(executor, fn, items, label)
+        self._pool = executor._start()
+        self._futures = [self._pool.submit(call, fn, item) for item in items]
+
+    def results(self) -> list:
+        from concurrent.futures import CancelledError
+
+        outcomes, lost = {}, []
+        for index, future in enumerate(self._futures):
+            try:
+                outcomes[index] = future.result()
+            except (BrokenProcessPool, CancelledError):  # a worker died (here or in a study that shared the pool)
+                lost.append(index)
+        if lost:  # again, with the retries of Executor.map on a new pool
+            log.warning("a worker process died; %d submitted runs run again", len(lost))
+            if self.executor._pool is self._pool:  # not yet replaced by the study that saw it break
+                self.executor._discard_broken_pool()
+            again = self.executor.outcomes(self.fn, [self.items[k] for k in lost], self.label)
+            for outcome in again:
+                outcomes[lost[outcome.index]] = outcome
+        return [outcomes[index].unwrap() for index in range(len(self.items))]
+
+
+class _DaskBatch(Batch):
+    """Runs submitted to the Dask cluster when the batch is made."""
+
+    def __init__(self, executor: "DaskExecutor", fn, items, label):
+        super().__init__(executor, fn, items, label)
+        executor._warm_workers()
+        batch = uuid.uuid4().hex[:8]
+        self._futures = [executor.client.submit(call, fn, item, key=f"sph1d-run-{batch}-{index}", pure=False)
+                         for index, item in enumerate(items)]
+
+    def results(self) -> list:
+        outcomes = []
+        for future in self._futures:
+            try:
+                outcomes.append(future.result())
+            except Exception as err:  # noqa: BLE001 - KilledWorker and the like: the run failed
+                outcomes.append(Outcome(len(outcomes), kind=type(err).__name__, message=str(err)))
+        return [outcome.unwrap() for outcome in outcomes]
 
 
 class InlineExecutor(Executor):
@@ -200,6 +270,14 @@ class LocalExecutor(Executor):
             self._pool = ProcessPoolExecutor(max_workers=self.workers, initializer=initialise, initargs=(self.warm,))
         return self._pool
 
+    def submit(self, fn, items, label="runs") -> Batch:
+        return _PoolBatch(self, fn, list(items), label)
+
+    def _discard_broken_pool(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+
     def _outcomes(self, fn, items):
         if len(items) == 1:  # nothing goes beside it: here, where its code is loaded, not in a worker that loads it again
             yield from InlineExecutor(progress=False)._outcomes(fn, items)
@@ -224,8 +302,7 @@ class LocalExecutor(Executor):
                     del waiting[index]
                     yield outcome
             if broken:
-                self._pool.shutdown(wait=True, cancel_futures=True)
-                self._pool = None
+                self._discard_broken_pool()
                 for index in list(waiting):
                     attempts[index] += 1
                     if attempts[index] > self.retries:
@@ -263,6 +340,9 @@ class DaskExecutor(Executor):
             raise ConfigError(f"--scheduler {address}: cannot reach the Dask scheduler: {err}") from None
         self.workers = max(1, sum(self.client.nthreads().values()))
         self._plugin = None
+
+    def submit(self, fn, items, label="runs") -> Batch:
+        return _DaskBatch(self, fn, list(items), label)
 
     def _warm_workers(self) -> None:
         if self.warm is not None and self._plugin is None:

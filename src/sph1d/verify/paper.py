@@ -190,27 +190,42 @@ def blast_section(outdir: Path, scale: float, grid_schemes: tuple[str, ...], ove
     return section
 
 
-def profile_section(title, anchor, problem, outdir, scale, *, nu=None, sizes=None, fields=None, statements=(),
-                    figure="", caption="", floor=20, overrides=(), paper_figure="", executor=None) -> Section:
-    """Runs of one problem at several sizes, with every snapshot of its output times, against its solution.
+class ProfileRuns:
+    """The runs of one problem at several sizes (each with every snapshot of its output times), handed to
+    ``executor`` when made (side by side, each on one thread unless told otherwise), or run here when asked
+    if there is none; :meth:`results` gives them in the order of the sizes."""
+
+    def __init__(self, problem, scale, *, nu=None, sizes=None, floor=20, overrides=(), executor=None):
+        base = load_config(problem, nu=nu, overrides=list(overrides))
+        self.problem, self.nu, self.overrides = problem, nu, tuple(overrides)
+        self.sizes = sizes or [base.particles.n]
+        self.configs = [_scaled(base, scale, n, floor) for n in self.sizes]
+        self._batch = None
+        if executor is not None:
+            shared = executor.workers > 1 and len(self.configs) > 1
+            side_by_side = [apply_overrides(c, ["engine.threads=1"]) if shared and c.engine.threads == 0 else c
+                            for c in self.configs]
+            self._batch = executor.submit(run_result, side_by_side[::-1], label=problem)  # the longest first
+
+    def results(self) -> list:
+        if self._batch is None:
+            return [run_result(config) for config in self.configs]
+        return self._batch.results()[::-1]
+
+
+def profile_section(title, anchor, runs: ProfileRuns, outdir, scale, *, fields=None, statements=(), figure="",
+                    caption="", paper_figure="") -> Section:
+    """The ``runs`` of one problem against its solution: a figure of the profiles, the rows, the commands.
 
     ``caption(sizes, times)`` gives the figure's caption from the numbers of particles run and the times shown;
-    each of ``statements(results)`` gives rows from the runs, (config, simulation, result) each;
-    the runs go side by side to ``executor`` if given.
+    each of ``statements(results)`` gives rows from the runs, (config, simulation, result) each.
     """
     from sph1d.engine.simulation import Simulation
 
-    base = load_config(problem, nu=nu, overrides=list(overrides))
+    problem, nu, overrides, sizes, configs = runs.problem, runs.nu, runs.overrides, runs.sizes, runs.configs
     section = Section(title, anchor)
     states, references, results = [], [], []
-    sizes = sizes or [base.particles.n]
-    configs = [_scaled(base, scale, n, floor) for n in sizes]
-    if executor is None:
-        runs = [run_result(config) for config in configs]
-    else:  # side by side, each run takes one thread (unless told otherwise)
-        shared = executor.workers > 1 and len(configs) > 1
-        side_by_side = [apply_overrides(c, ["engine.threads=1"]) if shared and c.engine.threads == 0 else c for c in configs]
-        runs = executor.map(run_result, side_by_side[::-1], label=problem)[::-1]  # the longest first
+    runs = runs.results()
     commands = []
     for n, config, result in zip(sizes, configs, runs):
         t0 = time.perf_counter()  # what `sph1d run` does after its steps: the solution at every output time
@@ -432,41 +447,48 @@ def _build_report(outdir, scale, grid_schemes, overrides, levels, sedov_floor, p
         if stages is not None:
             stages(f"{stage} (convergence study, {done} of {total} parts)", len(sections), len(makers))
 
+    # every later section's runs go to the workers first (the point explosion's, the longest, before the rest), to
+    # run beside the blast waves' study: its reference and grid schemes are computed in this process
+    sedov = ProfileRuns("sedov", scale, floor=sedov_floor, overrides=overrides.get("sedov", ()), executor=executor)
+    sod = ProfileRuns("sod", scale, nu=2, overrides=overrides.get("sod", ()), executor=executor)
+    noh = ProfileRuns("noh", scale, sizes=list(PAPER["noh_sizes"]), overrides=overrides.get("noh", ()), executor=executor)
+    guderley = ProfileRuns("guderley", scale, overrides=overrides.get("guderley", ()), executor=executor)
+    homothermal = ProfileRuns("homothermal", scale, overrides=overrides.get("homothermal", ()), executor=executor)
     makers.append(lambda: blast_section(outdir, scale, tuple(grid_schemes), overrides.get("blast", ()), levels, executor,
                                         study_part))
     makers.append(lambda: profile_section(
-        "Spherical Riemann problem (Fig. 3)", "sod", "sod", outdir, scale, nu=2, figure="fig3_sod_spherical.png",
+        "Spherical Riemann problem (Fig. 3)", "sod", sod, outdir, scale, figure="fig3_sod_spherical.png",
         caption=lambda ns, t: (f"Fig. 3. The spherical Riemann problem at t = {t}: velocity, density, pressure and specific "
                             f"internal energy; SPH with N = {ns[0]} against the grid reference solution. The paper: "
                             f"N = {PAPER['sod_n']} against VOLNA."),
-        paper_figure="Fig. 3", overrides=overrides.get("sod", ()), executor=executor))
+        paper_figure="Fig. 3"))
     makers.append(lambda: profile_section(
-        "Point explosion (Fig. 4)", "sedov", "sedov", outdir, scale, statements=(sedov_rows,), figure="fig4_sedov.png",
+        "Point explosion (Fig. 4)", "sedov", sedov, outdir, scale, statements=(sedov_rows,), figure="fig4_sedov.png",
         caption=lambda ns, t: (f"Fig. 4. The point explosion at t = {t}: velocity, density, pressure and specific internal "
                             f"energy; SPH with N = {ns[0]} against the exact Sedov solution for the energy deposited. "
                             "The paper: N = 20 000, 100 particles in the hot ball."),
-        paper_figure="Fig. 4", floor=sedov_floor, overrides=overrides.get("sedov", ()), executor=executor))
+        paper_figure="Fig. 4"))
     makers.append(lambda: profile_section(
-        "Noh's problem (Fig. 5)", "noh", "noh", outdir, scale, sizes=list(PAPER["noh_sizes"]), fields=("velocity", "density"),
+        "Noh's problem (Fig. 5)", "noh", noh, outdir, scale, fields=("velocity", "density"),
         statements=(noh_rows,), figure="fig5_noh.png",
         caption=lambda ns, t: (f"Fig. 5. Noh's problem in a sphere at t = {t}: velocity and density; SPH with N = "
                             f"{' and '.join(map(str, ns))} against the exact solution (at t = 0.6: the shock at r = 0.2, ρ = 64 behind it). "
                             f"The paper: N = {PAPER['noh_sizes'][0]} and {PAPER['noh_sizes'][1]}."),
-        paper_figure="Fig. 5", overrides=overrides.get("noh", ()), executor=executor))
+        paper_figure="Fig. 5"))
     makers.append(lambda: profile_section(
-        "Adiabatic converging shock (Fig. 6, 7)", "guderley", "guderley", outdir, scale, fields=("velocity", "density"),
+        "Adiabatic converging shock (Fig. 6, 7)", "guderley", guderley, outdir, scale, fields=("velocity", "density"),
         statements=(guderley_rows,), figure="fig6_7_guderley.png",
         caption=lambda ns, t: (f"Fig. 6 and 7. Guderley's converging shock, driven by the exact piston: velocity and "
                                f"density at t = {t} (before and after focusing); SPH with N = {ns[0]} against the exact "
                             "self-similar solution."),
-        paper_figure="Fig. 6, 7", overrides=overrides.get("guderley", ()), executor=executor))
+        paper_figure="Fig. 6, 7"))
     makers.append(lambda: profile_section(
-        "Homothermal converging shock (Fig. 8)", "homothermal", "homothermal", outdir, scale, fields=("velocity", "density"),
+        "Homothermal converging shock (Fig. 8)", "homothermal", homothermal, outdir, scale, fields=("velocity", "density"),
         statements=(homothermal_rows,), figure="fig8_homothermal.png",
         caption=lambda ns, t: (f"Fig. 8. The homothermal converging shock (P = c(t)² ρ), driven by the exact piston: "
                                f"velocity and density at t = {t}, before focusing at t = 0; SPH with N = {ns[0]} "
                             "against the exact self-similar solution."),
-        paper_figure="Fig. 8", overrides=overrides.get("homothermal", ()), executor=executor))
+        paper_figure="Fig. 8"))
     for make in makers:
         timed(make)
     total = time.perf_counter() - started
