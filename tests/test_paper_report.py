@@ -50,7 +50,7 @@ def test_small_scale_report(tmp_path):
                    "specific_internal_energy=1e7}, {r_max=5.0, density=1.0, specific_internal_energy=0.0}]"]
     sections, seconds = build_report(tmp_path, scale=0.04, grid_schemes=("godunov", "lagrange2"), levels=2,
                                      overrides={"sedov": small_sedov, "blast": ["problem.reference_cells=1024"]},
-                                     sedov_floor=500)
+                                     sedov_floor=500, workers=2)
     assert len(sections) == 6
     text = (tmp_path / "report.md").read_text()
     html = (tmp_path / "report.html").read_text()
@@ -73,10 +73,13 @@ def test_small_scale_report(tmp_path):
         assert needle in text, needle
     assert f"{PAPER['orders'][0]:.2f} (N = 250 → 500)" in text  # scaled: the paper's sizes beside its order
     # each command repeats a run of the report: its -n is the N of a run row, its time measured here, the whole
-    # command's (the SPH steps, the solution, the figure) or said to be less
+    # command's (the SPH steps, the solution, the figure) or said to be less; a section's time holds its
+    # commands' unless its runs ran ahead, beside the study of the first (two workers here)
+    assert [section.ran_ahead for section in sections] == [False] + [True] * 5
     for section in sections:
         assert section.commands and section.seconds > 0.0
-        assert sum(c.seconds for c in section.commands) <= section.seconds
+        assert sum(c.seconds for c in section.commands) <= (seconds if section.ran_ahead else section.seconds)
+        assert section.took() in text
         runs = [c for c in section.commands if shlex.split(c.text)[1] == "run"]
         for command in section.commands:
             words = shlex.split(command.text)

@@ -160,8 +160,10 @@ class Batch:
     """Runs handed to an executor ahead of their use: :meth:`results` is ``executor.map(fn, items)``.
 
     This base runs them when asked (one process has nothing to put beside
-    the work of the moment); the pools start them at once.
+    the work of the moment); the pools start them at once (``started``).
     """
+
+    started = False
 
     def __init__(self, executor: Executor, fn: Callable, items: list, label: str):
         self.executor, self.fn, self.items, self.label = executor, fn, items, label
@@ -173,6 +175,8 @@ class Batch:
 
 class _PoolBatch(Batch):
     """Runs submitted to a local process pool when the batch is made."""
+
+    started = True
 
     def __init__(self, executor: "LocalExecutor", fn, items, label):
         super().__init__(executor, fn, items, label)
@@ -200,6 +204,8 @@ class _PoolBatch(Batch):
 
 class _DaskBatch(Batch):
     """Runs submitted to the Dask cluster when the batch is made."""
+
+    started = True
 
     def __init__(self, executor: "DaskExecutor", fn, items, label):
         super().__init__(executor, fn, items, label)

@@ -207,6 +207,11 @@ class ProfileRuns:
                             for c in self.configs]
             self._batch = executor.submit(run_result, side_by_side[::-1], label=problem)  # the longest first
 
+    @property
+    def ahead(self) -> bool:
+        """Whether the runs started when handed over (on workers), not when asked for."""
+        return self._batch is not None and self._batch.started
+
     def results(self) -> list:
         if self._batch is None:
             return [run_result(config) for config in self.configs]
@@ -223,7 +228,7 @@ def profile_section(title, anchor, runs: ProfileRuns, outdir, scale, *, fields=N
     from sph1d.engine.simulation import Simulation
 
     problem, nu, overrides, sizes, configs = runs.problem, runs.nu, runs.overrides, runs.sizes, runs.configs
-    section = Section(title, anchor)
+    section = Section(title, anchor, ran_ahead=runs.ahead)
     states, references, results = [], [], []
     runs = runs.results()
     commands = []

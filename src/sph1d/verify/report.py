@@ -60,7 +60,14 @@ class Section:
     rows: list[Row] = field(default_factory=list)
     figures: list[Figure] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
-    seconds: float = 0.0
+    seconds: float = 0.0  # the wall time of making the section
+    ran_ahead: bool = False  # its runs went to the workers earlier, beside the sections before it
+
+    def took(self) -> str:
+        """The sentence on the section's time."""
+        if self.ran_ahead:
+            return f"This section took {self.seconds:.0f} s after its runs, which ran beside the sections before it."
+        return f"This section took {self.seconds:.0f} s."
 
 
 def number(value: float, spec: str, missing: str = NOT_RESOLVED) -> str:
@@ -126,7 +133,7 @@ def write_markdown(path: Path, title: str, intro: str, sections: list[Section], 
     lines += [f"- **{label}**: " + (f"`{value}`" if label == "command" else value) for label, value in provenance.lines(seconds)]
     lines.append("")
     for s in sections:
-        lines += [f"## {s.title}", "", f"Reproduce: {_reproduce(s)}. This section took {s.seconds:.0f} s.", "",
+        lines += [f"## {s.title}", "", f"Reproduce: {_reproduce(s)}. {s.took()}", "",
                   "| quantity | paper | sph1d | comment |", "|---|---|---|---|"]
         lines += ["| " + " | ".join(cell.replace("|", "\\|") for cell in row) + " |" for row in s.rows]
         lines.append("")
@@ -168,7 +175,7 @@ def write_html(path: Path, title: str, intro: str, sections: list[Section], prov
     parts.append("</ol></nav>")
     for s in sections:
         parts.append(f"<h2 id='{s.anchor}'>{e(s.title)}</h2>")
-        parts.append(f"<p>Reproduce: {code(_reproduce(s))}. This section took {s.seconds:.0f} s.</p>")
+        parts.append(f"<p>Reproduce: {code(_reproduce(s))}. {e(s.took())}</p>")
         parts.append("<table><tr><th>quantity</th><th>paper</th><th>sph1d</th><th>comment</th></tr>")
         parts += ["<tr>" + "".join(f"<td>{code(cell)}</td>" for cell in row) + "</tr>" for row in s.rows]
         parts.append("</table>")
