@@ -40,7 +40,8 @@ def test_copies_are_named_after_the_constants_they_read():
     names = {variants.specialised(gather.gather_density, c).py_func.__qualname__ for c in (PLANAR, sphere)}
     assert names == {"gather_density__nu0_cubic_paper", "gather_density__nu2_cubic_omang"}
     # the viscosity switch adds to the name of what reads it, its absence nothing
-    switched = {variants.specialised(gather.gather_rates, dict(sphere, SWITCH=on)).py_func.__qualname__ for on in (0, 1)}
+    switched = {variants.specialised(gather.gather_rates, dict(sphere, SWITCH=on)).py_func.__qualname__
+                for on in (0, 1)}
     assert switched == {"gather_rates__nu2_cubic_omang_standard", "gather_rates__nu2_cubic_omang_standard_switch"}
     # a constant it does not read is not in the name: the ghosts are the same for every kernel
     assert variants.specialised(ghosts.pack, dict(PLANAR, KERNEL=3)) is variants.specialised(ghosts.pack, PLANAR)

@@ -56,7 +56,8 @@ from sph1d.sph.ghosts import fill_fields, fill_geometry, fill_ghosts, wall_neede
 from sph1d.sph.layout import (
     ACTIVE, CLEV, COLLAPSE, COLLAPSED_AT, CT0, CT1, CTB, DR, DV, FINEST, FINEST_LEVEL, GROW, HE, HU, LAST_RING,
     RATE_ROWS, LAST_TICK, MIRROR, NEED_LEFT, NEED_RIGHT, NEXT_TICK, NOT_ORDERED, NX, OK, QE, QPL, QPR, QRHO, QU, QV, QX,
-    RING, SE, SH, SM, SP, SR, SRHO, SS, STATE_ROWS, SU, SUBSTEP_REPORT, SUBSTEPS, SUSPECT, TOTAL_LEFT, TOTAL_RIGHT, UPDATES,
+    RING, SE, SH, SM, SP, SR, SRHO, SS, STATE_ROWS, SU, SUBSTEP_REPORT, SUBSTEPS, SUSPECT, TOTAL_LEFT, TOTAL_RIGHT,
+    UPDATES,
     WALL_TOO_CLOSE, WORK_LEFT, WORK_RIGHT, XR, Clock, Ends, Scheme,
 )
 from sph1d.sph.neighbours import offsets_needed, own_reach, spans

@@ -15,8 +15,9 @@ progress bar on a terminal), or, through :meth:`Executor.submit`, starts
 runs now and gives their values when asked (a :class:`Batch`), so that a
 study can hand over the runs of its later parts before it works on its
 first (``sph1d paper``: the point explosion's long run goes to a worker
-while this process computes the blast waves' reference).  An exception raised by a run comes back as a
-failed outcome with its type and message, never as the end of the study.
+while this process computes the blast waves' reference).  An exception
+raised by a run comes back as a failed outcome with its type and message,
+never as the end of the study.
 Every worker calls ``warm`` once when it starts (a tiny run that loads or
 compiles the numba code), not once per run.  Local workers are forked from
 this process, which calls it first: they start with the code loaded (and an

@@ -456,7 +456,8 @@ def _build_report(outdir, scale, grid_schemes, overrides, levels, sedov_floor, p
     # run beside the blast waves' study: its reference and grid schemes are computed in this process
     sedov = ProfileRuns("sedov", scale, floor=sedov_floor, overrides=overrides.get("sedov", ()), executor=executor)
     sod = ProfileRuns("sod", scale, nu=2, overrides=overrides.get("sod", ()), executor=executor)
-    noh = ProfileRuns("noh", scale, sizes=list(PAPER["noh_sizes"]), overrides=overrides.get("noh", ()), executor=executor)
+    noh = ProfileRuns("noh", scale, sizes=list(PAPER["noh_sizes"]), overrides=overrides.get("noh", ()),
+                      executor=executor)
     guderley = ProfileRuns("guderley", scale, overrides=overrides.get("guderley", ()), executor=executor)
     homothermal = ProfileRuns("homothermal", scale, overrides=overrides.get("homothermal", ()), executor=executor)
     makers.append(lambda: blast_section(outdir, scale, tuple(grid_schemes), overrides.get("blast", ()), levels, executor,
