@@ -90,7 +90,7 @@ def test_the_switch_is_up_at_the_shock_and_at_its_floor_in_the_rarefaction(sod_w
     h = np.median(final.h)
     at_shock = np.abs(final.r - shock) < 2.0 * h
     fan = (final.r > head + 4.0 * h) & (final.r < tail - 4.0 * h)
-    assert final.s[at_shock].max() > 0.5  # Sod's shock is weak: S about 2 l c / h there, s_eq about 0.7
+    assert final.s[at_shock].max() > 0.5  # measured 0.78: Sod's shock is weak (Mach 1.75)
     decayed = (final.s[fan] - FLOOR) / (1.0 - FLOOR)  # measured at most 0.027
     assert np.all(decayed < 0.05), decayed.max()
     assert np.all(final.s >= FLOOR) and np.all(final.s <= 1.0)
