@@ -101,8 +101,8 @@ def test_the_switch_brings_sods_tube_closer_to_the_exact_density(sod_with_the_sw
     assert sod_with_the_switch[1] < 0.95 * _sod()[1]
 
 
-@pytest.mark.parametrize("nu,formulation", [(0, "omang"), (2, "omang")])
-def test_the_switched_viscosity_conserves_energy_pair_by_pair(nu, formulation):
+@pytest.mark.parametrize("nu", [0, 2])
+def test_the_switched_viscosity_conserves_energy_pair_by_pair(nu):
     """s_ij = (s_i + s_j) / 2 is symmetric, so the pair terms still cancel in sum m (u du/dt + de/dt)."""
     rng = np.random.default_rng(5)
     n = 150
@@ -113,7 +113,7 @@ def test_the_switched_viscosity_conserves_energy_pair_by_pair(nu, formulation):
                           zeros.copy(), shell_volume(edges[:-1], edges[1:], nu), zeros.copy(),
                           s=rng.uniform(FLOOR, 1.0, n))
     left = Centre(0.0) if nu else Free(0.0)
-    scheme = SPHScheme(nu, IdealGas(1.4), left, Free(1.0), SPHSection(formulation=formulation, switch_floor=FLOOR))
+    scheme = SPHScheme(nu, IdealGas(1.4), left, Free(1.0), SPHSection(formulation="omang", switch_floor=FLOOR))
     rates = scheme.rates(state.copy())
     full = scheme.rates(ParticleState(**{**vars(state), "s": None}))
     total = float(np.sum(state.m * (state.u * rates.du + rates.de)))

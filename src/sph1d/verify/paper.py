@@ -192,45 +192,41 @@ def blast_section(outdir: Path, scale: float, grid_schemes: tuple[str, ...], ove
 
 class ProfileRuns:
     """The runs of one problem at several sizes (each with every snapshot of its output times), handed to
-    ``executor`` when made (side by side, each on one thread unless told otherwise), or run here when asked
-    if there is none; :meth:`results` gives them in the order of the sizes."""
+    ``executor`` when made (side by side, each on one thread unless told otherwise); :meth:`results` gives
+    them in the order of the sizes."""
 
-    def __init__(self, problem, scale, *, nu=None, sizes=None, floor=20, overrides=(), executor=None):
+    def __init__(self, problem, scale, executor, *, nu=None, sizes=None, floor=20, overrides=()):
         base = load_config(problem, nu=nu, overrides=list(overrides))
         self.problem, self.nu, self.overrides = problem, nu, tuple(overrides)
         self.sizes = sizes or [base.particles.n]
         self.configs = [_scaled(base, scale, n, floor) for n in self.sizes]
-        self._batch = None
-        if executor is not None:
-            shared = executor.workers > 1 and len(self.configs) > 1
-            side_by_side = [apply_overrides(c, ["engine.threads=1"]) if shared and c.engine.threads == 0 else c
-                            for c in self.configs]
-            self._batch = executor.submit(run_result, side_by_side[::-1], label=problem)  # the longest first
+        shared = executor.workers > 1 and len(self.configs) > 1
+        side_by_side = [apply_overrides(c, ["engine.threads=1"]) if shared and c.engine.threads == 0 else c
+                        for c in self.configs]
+        self._batch = executor.submit(run_result, side_by_side[::-1], label=problem)  # the longest first
 
     @property
     def ahead(self) -> bool:
         """Whether the runs started when handed over (on workers), not when asked for."""
-        return self._batch is not None and self._batch.started
+        return self._batch.started
 
     def results(self) -> list:
-        if self._batch is None:
-            return [run_result(config) for config in self.configs]
         return self._batch.results()[::-1]
 
 
-def profile_section(title, anchor, runs: ProfileRuns, outdir, scale, *, fields=None, statements=(), figure="",
+def profile_section(title, anchor, work: ProfileRuns, outdir, scale, *, fields=None, statements=(), figure="",
                     caption="", paper_figure="") -> Section:
-    """The ``runs`` of one problem against its solution: a figure of the profiles, the rows, the commands.
+    """The runs of ``work`` against their solution: a figure of the profiles, the rows, the commands.
 
     ``caption(sizes, times)`` gives the figure's caption from the numbers of particles run and the times shown;
     each of ``statements(results)`` gives rows from the runs, (config, simulation, result) each.
     """
     from sph1d.engine.simulation import Simulation
 
-    problem, nu, overrides, sizes, configs = runs.problem, runs.nu, runs.overrides, runs.sizes, runs.configs
-    section = Section(title, anchor, ran_ahead=runs.ahead)
+    problem, nu, overrides, sizes, configs = work.problem, work.nu, work.overrides, work.sizes, work.configs
+    section = Section(title, anchor, ran_ahead=work.ahead)
     states, references, results = [], [], []
-    runs = runs.results()
+    runs = work.results()
     commands = []
     for n, config, result in zip(sizes, configs, runs):
         t0 = time.perf_counter()  # what `sph1d run` does after its steps: the solution at every output time
@@ -454,12 +450,11 @@ def _build_report(outdir, scale, grid_schemes, overrides, levels, sedov_floor, p
 
     # every later section's runs go to the workers first (the point explosion's, the longest, before the rest), to
     # run beside the blast waves' study: its reference and grid schemes are computed in this process
-    sedov = ProfileRuns("sedov", scale, floor=sedov_floor, overrides=overrides.get("sedov", ()), executor=executor)
-    sod = ProfileRuns("sod", scale, nu=2, overrides=overrides.get("sod", ()), executor=executor)
-    noh = ProfileRuns("noh", scale, sizes=list(PAPER["noh_sizes"]), overrides=overrides.get("noh", ()),
-                      executor=executor)
-    guderley = ProfileRuns("guderley", scale, overrides=overrides.get("guderley", ()), executor=executor)
-    homothermal = ProfileRuns("homothermal", scale, overrides=overrides.get("homothermal", ()), executor=executor)
+    sedov = ProfileRuns("sedov", scale, executor, floor=sedov_floor, overrides=overrides.get("sedov", ()))
+    sod = ProfileRuns("sod", scale, executor, nu=2, overrides=overrides.get("sod", ()))
+    noh = ProfileRuns("noh", scale, executor, sizes=list(PAPER["noh_sizes"]), overrides=overrides.get("noh", ()))
+    guderley = ProfileRuns("guderley", scale, executor, overrides=overrides.get("guderley", ()))
+    homothermal = ProfileRuns("homothermal", scale, executor, overrides=overrides.get("homothermal", ()))
     makers.append(lambda: blast_section(outdir, scale, tuple(grid_schemes), overrides.get("blast", ()), levels, executor,
                                         study_part))
     makers.append(lambda: profile_section(
