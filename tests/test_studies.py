@@ -1,6 +1,9 @@
 """The convergence command, on small configurations (the report builder: tests/test_paper_report.py)."""
 
 import csv
+import os
+import time
+from pathlib import Path
 
 import numba
 import numpy as np
@@ -8,7 +11,8 @@ import pytest
 
 import sph1d
 from sph1d.cli import main
-from sph1d.verify.studies import convergence_study, level_configs, resolutions
+from sph1d.verify import studies
+from sph1d.verify.studies import convergence_study, level_configs, resolutions, run_one
 
 
 def test_resolutions_double():
@@ -49,3 +53,36 @@ def test_grid_schemes_on_the_same_chart():
     # first-order Godunov is less accurate than MUSCL at the same number of cells
     assert all(g > m for g, m in zip(study.grid_errors["godunov"], study.grid_errors["muscl"]))
     assert study.l1[1] < study.l1[0]
+
+
+def _marked_level(config):
+    """A level's run that leaves a mark, in the directory $LEVEL_MARKS, when it starts."""
+    (Path(os.environ["LEVEL_MARKS"]) / f"level{config.particles.n}").touch()
+    return run_one(config)
+
+
+def test_the_levels_run_beside_the_reference(tmp_path, monkeypatch):
+    """On two workers every level has started before the reference is computed (which waits here for them)."""
+    monkeypatch.setenv("LEVEL_MARKS", str(tmp_path))
+    monkeypatch.setattr(studies, "run_one", _marked_level)
+    reference = studies._reference
+    levels = {"level60", "level120"}  # (the workers' warm-up run leaves its own mark)
+    seen = []
+
+    def marks():
+        return {p.name for p in tmp_path.iterdir()}
+
+    def waiting_reference(*args):
+        deadline = time.monotonic() + 60
+        while not levels <= marks() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        seen.append(levels <= marks())
+        return reference(*args)
+
+    monkeypatch.setattr(studies, "_reference", waiting_reference)
+    stages = []
+    study = convergence_study(sph1d.load_config("sod"), n0=60, levels=2, workers=2, progress=False,
+                              stages=lambda stage, done, total: stages.append(stage))
+    assert seen == [True]
+    assert "the levels run beside it" in stages[0]
+    assert [s for s in stages if s.startswith("N = ")] and len(study.l1) == 2

@@ -221,18 +221,24 @@ def test_submitted_runs_start_at_once_on_the_workers_and_are_asked_for_later(tmp
         while not all(m.exists() for m in marks) and time.monotonic() < deadline:
             time.sleep(0.05)
         assert all(m.exists() for m in marks)  # before results() was called
-        assert batch.results() == ["run0", "run1", "run2"]
+        done = []
+        assert batch.results(done=done.append) == ["run0", "run1", "run2"]
+        assert sorted(done) == [0, 1, 2]  # each run reported once as it ended
     with InlineExecutor() as inline:  # one process: the runs run when asked
-        marks = [tmp_path / "inline0"]
+        marks = [tmp_path / "inline0", tmp_path / "inline1"]
         batch = inline.submit(_mark, marks)
         assert not marks[0].exists()
-        assert batch.results() == ["inline0"] and marks[0].exists()
+        done = []
+        assert batch.results(done=done.append) == ["inline0", "inline1"] and marks[0].exists()
+        assert done == [0, 1]
 
 
 def test_a_submitted_run_whose_worker_died_runs_again(tmp_path):
     with LocalExecutor(2) as pool:
         flag = tmp_path / "died"
-        assert pool.submit(_die_once, [flag]).results() == [7]
+        done = []
+        assert pool.submit(_die_once, [flag]).results(done=done.append) == [7]
+        assert done == [0]  # reported once, when it ran again
         assert flag.read_text() == "died"
         assert pool.map(_mark, [flag.with_name("after")]) == ["after"]  # the pool works on
 

@@ -169,9 +169,17 @@ class Batch:
     def __init__(self, executor: Executor, fn: Callable, items: list, label: str):
         self.executor, self.fn, self.items, self.label = executor, fn, items, label
 
-    def results(self) -> list:
-        """The values in the order of the items; the first failure is raised here."""
-        return self.executor.map(self.fn, self.items, self.label)
+    def results(self, done: Callable[[int], None] | None = None) -> list:
+        """The values in the order of the items; the first failure is raised here, once all have ended.
+
+        ``done(index)`` is called as each item ends (a progress report).
+        """
+        outcomes = {}
+        for outcome in self.executor.outcomes(self.fn, self.items, self.label):
+            outcomes[outcome.index] = outcome
+            if done is not None:
+                done(outcome.index)
+        return [outcomes[index].unwrap() for index in range(len(self.items))]
 
 
 class _PoolBatch(Batch):
@@ -184,22 +192,30 @@ class _PoolBatch(Batch):
         self._pool = executor._start()
         self._futures = [self._pool.submit(call, fn, item) for item in items]
 
-    def results(self) -> list:
-        from concurrent.futures import CancelledError
+    def results(self, done=None) -> list:
+        from concurrent.futures import CancelledError, as_completed
 
         outcomes, lost = {}, []
-        for index, future in enumerate(self._futures):
+        index_of = {future: index for index, future in enumerate(self._futures)}
+        for future in as_completed(self._futures):
+            index = index_of[future]
             try:
                 outcomes[index] = future.result()
             except (BrokenProcessPool, CancelledError):  # a worker died (here or in a study that shared the pool)
                 lost.append(index)
+                continue
+            if done is not None:
+                done(index)
         if lost:  # again, with the retries of Executor.map on a new pool
+            lost.sort()
             log.warning("a worker process died; %d submitted runs run again", len(lost))
             if self.executor._pool is self._pool:  # not yet replaced by the study that saw it break
                 self.executor._discard_broken_pool()
             again = self.executor.outcomes(self.fn, [self.items[k] for k in lost], self.label)
             for outcome in again:
                 outcomes[lost[outcome.index]] = outcome
+                if done is not None:
+                    done(lost[outcome.index])
         return [outcomes[index].unwrap() for index in range(len(self.items))]
 
 
@@ -215,13 +231,15 @@ class _DaskBatch(Batch):
         self._futures = [executor.client.submit(call, fn, item, key=f"sph1d-run-{batch}-{index}", pure=False)
                          for index, item in enumerate(items)]
 
-    def results(self) -> list:
+    def results(self, done=None) -> list:
         outcomes = []
-        for future in self._futures:
+        for future in self._futures:  # in the order of the items (done reports them so)
             try:
                 outcomes.append(future.result())
             except Exception as err:  # noqa: BLE001 - KilledWorker and the like: the run failed
                 outcomes.append(Outcome(len(outcomes), kind=type(err).__name__, message=str(err)))
+            if done is not None:
+                done(len(outcomes) - 1)
         return [outcome.unwrap() for outcome in outcomes]
 
 

@@ -449,7 +449,8 @@ def _build_report(outdir, scale, grid_schemes, overrides, levels, sedov_floor, p
             stages(f"{stage} (convergence study, {done} of {total} parts)", len(sections), len(makers))
 
     # every later section's runs go to the workers first (the point explosion's, the longest, before the rest), to
-    # run beside the blast waves' study: its reference and grid schemes are computed in this process
+    # run beside the blast waves' study, whose reference is computed in this process (its levels and grid schemes
+    # queue behind these runs)
     sedov = ProfileRuns("sedov", scale, executor, floor=sedov_floor, overrides=overrides.get("sedov", ()))
     sod = ProfileRuns("sod", scale, executor, nu=2, overrides=overrides.get("sod", ()))
     noh = ProfileRuns("noh", scale, executor, sizes=list(PAPER["noh_sizes"]), overrides=overrides.get("noh", ()))

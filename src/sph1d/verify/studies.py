@@ -134,8 +134,10 @@ def convergence_study(config: Config, *, n0: int, levels: int, against: str = "a
     The runs go to ``executor`` if given, else to one made by
     :func:`~sph1d.verify.executor.make_executor` from ``scheduler`` and ``workers``
     (by default local worker processes, no more than the levels; ``progress``:
-    its bar).  ``stages(stage, done, total)`` is called before the reference
-    and as each part ends (the reference, each level, each grid scheme).
+    its bar).  The levels and the grid schemes need the reference only for
+    their errors: they are handed to the executor first and run beside it.
+    ``stages(stage, done, total)`` is called before the reference and as each
+    part ends (the reference, each level, each grid scheme).
     """
     ns = resolutions(n0, levels)
     total = 1 + len(ns) + len(grid_schemes)
@@ -151,24 +153,28 @@ def convergence_study(config: Config, *, n0: int, levels: int, against: str = "a
         executor = make_executor(scheduler, workers or min(len(ns), os.cpu_count() or 1), warm=partial(warm_up, config),
                                  progress=progress)
     with executor if own else nullcontext(executor):
+        # the levels and the grid schemes need the reference only for their errors: they go to the workers
+        # first, to run beside it
+        configs = level_configs(config, ns, executor.workers)[::-1]  # the longest first
+        levels = executor.submit(run_one, configs, label=f"{config.name} levels")
+        grids = executor.submit(grid_scheme_profile, [(config, scheme, n) for scheme in grid_schemes for n in ns],
+                                label=f"{config.name} grid schemes")
         if stages is not None:
-            stages("the reference solution, under way", 0, total)
+            beside = " (the levels run beside it)" if levels.started else ""
+            stages(f"the reference solution, under way{beside}", 0, total)
         comparison, profile = _reference(config, against, ns[-1])
         ended(f"the {comparison.label}")
-        configs = level_configs(config, ns, executor.workers)[::-1]  # the longest first
-        outcomes = []
-        for outcome in executor.outcomes(run_one, configs, label=f"{config.name} levels"):
-            outcomes.append(outcome)
-            ended(f"N = {configs[outcome.index].particles.n}")
-        runs = [o.unwrap() for o in sorted(outcomes, key=lambda o: o.index)][::-1]
+        runs = levels.results(done=lambda k: ended(f"N = {configs[k].particles.n}"))[::-1]
+        grid_profiles = grids.results()
     errors = [density_error(run.final, profile, config, run.ends) for run in runs]
     width = config.geometry.r_max - config.geometry.r_min
     result = ConvergenceResult(
         n=ns, l1=errors, orders=list(practical_orders(errors)), reference_label=comparison.label,
         spacing=[width / n for n in ns], profile=profile, runs=runs,
     )
-    for scheme in grid_schemes:
-        result.grid_errors[scheme] = grid_scheme_errors(config, scheme, ns, profile)
+    for k, scheme in enumerate(grid_schemes):
+        sizes = grid_profiles[k * len(ns):(k + 1) * len(ns)]
+        result.grid_errors[scheme] = [grid_scheme_error(grid, profile) for grid in sizes]
         ended(f"grid scheme {scheme}")
     return result
 
@@ -180,22 +186,22 @@ def density_error(state: ParticleState, profile: Profile, config: Config, ends) 
     return l1_norm(profile.position, approx - profile.density)
 
 
-def grid_scheme_errors(config: Config, scheme: str, cells: list[int], profile: Profile) -> list[float]:
-    """L1(rho) of a grid scheme at each number of cells against the same reference profile.
-
-    The cell averages are compared as a piecewise-constant function sampled on
-    the reference grid (each reference point takes the value of its cell).
-    """
+def grid_scheme_profile(item: tuple[Config, str, int]) -> Profile:
+    """The solution at the end time of ``config`` by the grid scheme of ``item = (config, scheme, cells)``."""
     from sph1d.engine.simulation import Simulation
 
+    config, scheme, cells = item
     simulation = Simulation(config)
     bounds = (simulation.scheme.left, simulation.scheme.right)
-    errors = []
-    for n in cells:
-        grid = ReferenceComparison(config, bounds, simulation.eos, n, scheme).profiles([config.time.t_end])[0]
-        index = np.clip(np.searchsorted(grid.edges, profile.position) - 1, 0, n - 1)
-        errors.append(l1_norm(profile.position, grid.density[index] - profile.density))
-    return errors
+    return ReferenceComparison(config, bounds, simulation.eos, cells, scheme).profiles([config.time.t_end])[0]
+
+
+def grid_scheme_error(grid: Profile, profile: Profile) -> float:
+    """L1(rho) of a grid solution against the reference profile: the cell averages as a piecewise-constant
+    function sampled on the reference grid (each reference point takes the value of its cell)."""
+    cells = grid.density.size
+    index = np.clip(np.searchsorted(grid.edges, profile.position) - 1, 0, cells - 1)
+    return l1_norm(profile.position, grid.density[index] - profile.density)
 
 
 def write_convergence_csv(path: str | Path, result: ConvergenceResult) -> None:
