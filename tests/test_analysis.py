@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sph1d.verify.analysis import l1_norm, practical_orders, smoothed
+from sph1d.verify.analysis import l1_norm, practical_orders, smoothed, window_mean_error
 from sph1d.state import ParticleState
 
 
@@ -38,3 +38,11 @@ def test_l1_norm_and_orders():
     x = np.linspace(0.0, 2.0, 2001)
     assert l1_norm(x, np.where(x < 1.0, -1.0, 1.0)) == pytest.approx(2.0, abs=1e-12)
     assert practical_orders([0.4, 0.2, 0.05]) == pytest.approx([1.0, 2.0])
+
+
+def test_window_mean_error_weighs_each_particle_by_its_spacing():
+    r = np.array([0.0, 0.1, 0.2, 0.4])  # spacings (numpy's gradient): 0.1, 0.1, 0.15, 0.2
+    exact = np.array([5.0, 5.0, 5.0, 5.0])
+    values = exact + np.array([1.0, -2.0, 3.0, -4.0])
+    assert window_mean_error(r, values, exact, 0.1, 0.4) == pytest.approx((2 * 0.1 + 3 * 0.15 + 4 * 0.2) / 0.45)
+    assert np.isnan(window_mean_error(r, values, exact, 0.25, 0.35))  # no particle inside

@@ -36,6 +36,25 @@ def test_an_unresolved_shock_is_said_so_not_printed_as_nan():
     assert rows[0].sph1d.startswith(NOT_RESOLVED) and "ρ ≤ 32" in rows[0].comment
 
 
+def test_noh_on_spherals_measure_beside_its_value():
+    """The run at Spheral's size (100 shells, the default scheme) against the exact density written out here:
+    64 behind the shock at r = 0.2, (1 + 0.6 / r)^2 ahead of it."""
+    config = sph1d.load_config("noh", nu=2, n=100)
+    simulation = sph1d.Simulation(config)
+    result = simulation.run()
+    rows = paper.spheral_noh_rows([], [(config, simulation, result)])
+    r, rho = result.final.r, result.final.rho
+    exact = np.where(r < 0.2, 64.0, (1.0 + 0.6 / r) ** 2)
+    width = np.gradient(r)
+    inside = (r >= 0.05) & (r <= 0.35)
+    expected = np.sum(np.abs(rho - exact)[inside] * width[inside]) / np.sum(width[inside])
+    assert len(rows) == 1 and rows[0].sph1d == f"{expected:.3g}"
+    assert rows[0].paper == "LLNL Spheral: 2.69 (not in the paper)"
+    assert ("times Spheral's" in rows[0].comment) == (expected > 2.69)
+    other = paper.spheral_noh_rows([(config, simulation, result)], [(sph1d.load_config("noh", n=20), simulation, result)])
+    assert "not comparable" in other[0].comment and other[1].paper == "—" and other[1].sph1d == f"{expected:.3g}"
+
+
 def test_particles_per_cell_at_equal_error():
     # a grid scheme with half the error of SPH at every N: SPH needs twice the particles
     ratios = paper._particles_per_cell([250, 500, 1000], [0.1, 0.05, 0.025], [0.05, 0.025, 0.0125])
@@ -69,7 +88,8 @@ def test_small_scale_report(tmp_path):
         assert f"*{figure.caption}*" in text and (tmp_path / figure.file).stat().st_size > 0
     assert html.count("<figcaption>") == 7
     # the paper's column: its numbers where it prints one
-    for needle in ("| 1.6 % |", "| 0.5958; 0.7895 |", "| 0.87–0.98 |", "| 100 |", "| 2–4 |", "| -0.4; 0 |"):
+    for needle in ("| 1.6 % |", "| 0.5958; 0.7895 |", "| 0.87–0.98 |", "| 100 |", "| 2–4 |", "| -0.4; 0 |",
+                   "| LLNL Spheral: 2.69 (not in the paper) |"):
         assert needle in text, needle
     assert f"{PAPER['orders'][0]:.2f} (N = 250 → 500)" in text  # scaled: the paper's sizes beside its order
     # each command repeats a run of the report: its -n is the N of a run row, its time measured here, the whole

@@ -104,6 +104,19 @@ def l1_norm(x, f) -> float:
     return float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(x)))
 
 
+def window_mean_error(r, values, exact, r_min: float, r_max: float) -> float:
+    """Mean of |f_i - f_exact(r_i)| over the particles with r_min <= r_i <= r_max, each weighted by its
+    spacing (numpy's gradient of r): LLNL Spheral's measure of Noh's problem, there with f = rho on
+    0.05 <= r <= 0.35; NaN if no particle lies in the window."""
+    r = np.asarray(r, dtype=float)
+    width = np.gradient(r)
+    inside = (r >= r_min) & (r <= r_max)
+    if not inside.any():
+        return float("nan")
+    deviation = np.abs(np.asarray(values, dtype=float) - np.asarray(exact, dtype=float))
+    return float(np.sum(deviation[inside] * width[inside]) / np.sum(width[inside]))
+
+
 def practical_orders(errors) -> np.ndarray:
     """alpha_k = log2(e_k / e_{k+1}) for errors at resolutions doubling from one to the next."""
     errors = np.asarray(errors, dtype=float)

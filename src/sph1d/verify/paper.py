@@ -24,6 +24,7 @@ import numpy as np
 from sph1d.config import Config, apply_overrides
 from sph1d.problems import load_config
 from sph1d.verify.report import NOT_RESOLVED, Command, Figure, Provenance, Row, Section, number, write_html, write_markdown
+from sph1d.verify.analysis import window_mean_error
 from sph1d.verify.executor import make_executor
 from sph1d.verify.studies import convergence_study, warm_up, write_convergence_csv
 
@@ -43,6 +44,9 @@ PAPER = {
     "guderley_times": (0.5958, 0.7895),          # focusing; the reflected shock at the piston
     "homothermal_times": (-0.4, 0.0),            # start; focusing
 }
+# LLNL Spheral's spherical Noh regression test (100 shells on [0, 1], gamma 5/3, t = 0.6): the mean of
+# |rho - rho_exact| over 0.05 <= r <= 0.35, weighted by the spacing, is 2.69 there (not in the paper)
+SPHERAL_NOH = {"n": 100, "window": (0.05, 0.35), "value": 2.69}
 ORDER_TOLERANCE = 0.05  # a measured order further than this from the paper's is commented
 SEDOV_SHOCK_FOOT = 1.5  # density that marks the foot of the point explosion's shock (1 ahead, 6 behind)
 NOH_SHOCK_FOOT = 32.0   # ... of Noh's shock (16 ahead, 64 behind)
@@ -268,6 +272,13 @@ def profile_section(title, anchor, work: ProfileRuns, outdir, scale, *, fields=N
     return section
 
 
+def _run_results(work: ProfileRuns) -> list:
+    """(config, simulation, result) of each run of ``work``, as the statements of :func:`profile_section` take them."""
+    from sph1d.engine.simulation import Simulation
+
+    return [(config, Simulation(config), result) for config, result in zip(work.configs, work.results())]
+
+
 def _solutions(simulation, times: list[float]):
     """The exact or reference profiles at ``times``, as ``sph1d run`` computes them (every time at once), and
     whether a grid reference came from the cache; ([], False) if there is nothing to compare with."""
@@ -368,6 +379,34 @@ def noh_rows(results) -> list[Row]:
     return rows
 
 
+def spheral_noh_rows(results, spheral_size) -> list[Row]:
+    """Noh's problem on Spheral's measure (:data:`SPHERAL_NOH`): the run of ``spheral_size`` (one, at Spheral's
+    size) beside Spheral's value, then the runs of ``results`` (the paper's sizes)."""
+    r_min, r_max = SPHERAL_NOH["window"]
+    quantity = f"mean |ρ − ρ_exact| over {r_min:g} ≤ r ≤ {r_max:g} (weighted by the spacing)"
+
+    def measure(simulation, result) -> float:
+        final, comparison = result.final, simulation.comparison()
+        exact = comparison.solver(final.r, final.t - comparison.t0).density
+        return window_mean_error(final.r, final.rho, exact, r_min, r_max)
+
+    (config, simulation, result), = spheral_size
+    n, own, theirs = config.particles.n, measure(simulation, result), SPHERAL_NOH["value"]
+    if n != SPHERAL_NOH["n"]:
+        comment = f"N = {n}, not Spheral's {SPHERAL_NOH['n']}: not comparable"
+    elif own > theirs:
+        comment = (f"{own / theirs:.1f} times Spheral's, whose set-up differs (Wendland C4 with about four particles "
+                   "per h, a viscosity of the centre, the compatible energy update); sph1d's scheme `sharp`, not run "
+                   "here, measures below it (docs/engine.md §7.2)")
+    else:
+        comment = ""
+    rows = [Row(f"{quantity}, N = {n} (Spheral's regression test)", f"LLNL Spheral: {theirs:g} (not in the paper)",
+                number(own, ".3g"), comment)]
+    rows += [Row(f"{quantity}, N = {config.particles.n}", "—", number(measure(simulation, result), ".3g"))
+             for config, simulation, result in results]
+    return rows
+
+
 def guderley_rows(results) -> list[Row]:
     """Guderley: the focusing and arrival times of the exact solution, the converging shock's position."""
     from sph1d.problems import guderley
@@ -454,6 +493,7 @@ def _build_report(outdir, scale, grid_schemes, overrides, levels, sedov_floor, p
     sedov = ProfileRuns("sedov", scale, executor, floor=sedov_floor, overrides=overrides.get("sedov", ()))
     sod = ProfileRuns("sod", scale, executor, nu=2, overrides=overrides.get("sod", ()))
     noh = ProfileRuns("noh", scale, executor, sizes=list(PAPER["noh_sizes"]), overrides=overrides.get("noh", ()))
+    noh_spheral = ProfileRuns("noh", scale, executor, sizes=[SPHERAL_NOH["n"]], overrides=overrides.get("noh", ()))
     guderley = ProfileRuns("guderley", scale, executor, overrides=overrides.get("guderley", ()))
     homothermal = ProfileRuns("homothermal", scale, executor, overrides=overrides.get("homothermal", ()))
     makers.append(lambda: blast_section(outdir, scale, tuple(grid_schemes), overrides.get("blast", ()), levels, executor,
@@ -472,7 +512,8 @@ def _build_report(outdir, scale, grid_schemes, overrides, levels, sedov_floor, p
         paper_figure="Fig. 4"))
     makers.append(lambda: profile_section(
         "Noh's problem (Fig. 5)", "noh", noh, outdir, scale, fields=("velocity", "density"),
-        statements=(noh_rows,), figure="fig5_noh.png",
+        statements=(noh_rows, lambda results: spheral_noh_rows(results, _run_results(noh_spheral))),
+        figure="fig5_noh.png",
         caption=lambda ns, t: (f"Fig. 5. Noh's problem in a sphere at t = {t}: velocity and density; SPH with N = "
                             f"{' and '.join(map(str, ns))} against the exact solution (at t = 0.6: the shock at r = 0.2, ρ = 64 behind it). "
                             f"The paper: N = {PAPER['noh_sizes'][0]} and {PAPER['noh_sizes'][1]}."),
