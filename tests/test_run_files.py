@@ -139,6 +139,8 @@ def test_plain_h5py_readers_always_find_the_run_file_whole(tmp_path):
         except FileNotFoundError:  # between two runs' names (the partial file moved into place)
             continue
         except (OSError, KeyError) as err:
+            if not path.exists():  # the same, seen by HDF5 as "can't retrieve stat info for file"
+                continue
             failures.append(f"{path.name}: {err}")
             continue
         reads += 1
