@@ -11,6 +11,7 @@ import pytest
 
 import sph1d
 from sph1d.cli import main
+from sph1d.reference import ReferenceSolverError
 from sph1d.verify import studies
 from sph1d.verify.studies import convergence_study, level_configs, resolutions, run_one
 
@@ -62,12 +63,12 @@ def _marked_level(config):
 
 
 def test_the_levels_run_beside_the_reference(tmp_path, monkeypatch):
-    """On two workers every level has started before the reference is computed (which waits here for them)."""
+    """On two workers every level has started before the reference is computed: the reference, in a process
+    of its own, waits for their marks and fails without them."""
     monkeypatch.setenv("LEVEL_MARKS", str(tmp_path))
     monkeypatch.setattr(studies, "run_one", _marked_level)
     reference = studies._reference
     levels = {"level60", "level120"}  # (the workers' warm-up run leaves its own mark)
-    seen = []
 
     def marks():
         return {p.name for p in tmp_path.iterdir()}
@@ -76,13 +77,44 @@ def test_the_levels_run_beside_the_reference(tmp_path, monkeypatch):
         deadline = time.monotonic() + 60
         while not levels <= marks() and time.monotonic() < deadline:
             time.sleep(0.05)
-        seen.append(levels <= marks())
+        if not levels <= marks():
+            raise RuntimeError(f"the levels did not start beside the reference: {sorted(marks())}")
+        (tmp_path / "reference-pid").write_text(str(os.getpid()))
         return reference(*args)
 
     monkeypatch.setattr(studies, "_reference", waiting_reference)
     stages = []
     study = convergence_study(sph1d.load_config("sod"), n0=60, levels=2, workers=2, progress=False,
                               stages=lambda stage, done, total: stages.append(stage))
-    assert seen == [True]
+    assert int((tmp_path / "reference-pid").read_text()) != os.getpid()  # in a process of its own
     assert "the levels run beside it" in stages[0]
     assert [s for s in stages if s.startswith("N = ")] and len(study.l1) == 2
+
+
+def test_a_reference_ahead_gives_the_reference_computed_here_and_its_errors(monkeypatch):
+    config = sph1d.load_config("blast", overrides=["problem.reference_cells=256"])
+    with studies.ReferenceAhead(config, "reference", 20) as ahead:
+        label, profile = ahead.result()
+    here_label, here = studies._reference(config, "reference", 20)
+    assert label == here_label == "reference (lagrange2, 256 cells)"
+    np.testing.assert_array_equal(profile.density, here.density)
+    monkeypatch.setattr(studies, "_reference", _failing_reference)
+    with studies.ReferenceAhead(config, "reference", 20) as ahead, pytest.raises(ReferenceSolverError,
+                                                                                    match="tangled cells in cell 7"):
+        ahead.result()
+
+
+def _failing_reference(*args):
+    raise ReferenceSolverError("lagrange2: tangled cells in cell 7")
+
+
+def _sleeping_reference(*args):
+    time.sleep(60)
+
+
+def test_a_reference_ahead_that_is_closed_early_ends_its_process(monkeypatch):
+    monkeypatch.setattr(studies, "_reference", _sleeping_reference)
+    start = time.monotonic()
+    ahead = studies.ReferenceAhead(sph1d.load_config("blast"), "reference", 20)
+    ahead.close()
+    assert time.monotonic() - start < 30 and not ahead._process.is_alive()

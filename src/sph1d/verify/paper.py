@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 import shlex
 import time
+from contextlib import nullcontext
 from functools import partial
 from pathlib import Path
 
@@ -26,7 +27,7 @@ from sph1d.problems import load_config
 from sph1d.verify.report import NOT_RESOLVED, Command, Figure, Provenance, Row, Section, number, write_html, write_markdown
 from sph1d.verify.analysis import window_mean_error
 from sph1d.verify.executor import make_executor
-from sph1d.verify.studies import convergence_study, warm_up, write_convergence_csv
+from sph1d.verify.studies import ReferenceAhead, convergence_study, resolutions, warm_up, write_convergence_csv
 
 TITLE = "Zubov & Lebedev, reproduced by sph1d"
 GRID_SCHEMES = ("godunov", "muscl", "ppm", "lagrange2")
@@ -96,19 +97,23 @@ def _particles_per_cell(n: list[int], sph: list[float], grid: list[float]) -> li
     return ratios
 
 
-def blast_section(outdir: Path, scale: float, grid_schemes: tuple[str, ...], overrides=(), levels=None,
-                  executor=None, stages=None) -> Section:
-    from sph1d.plotting import error_figure
+def blast_study(scale: float, overrides=(), levels=None) -> tuple[Config, int, int]:
+    """The configuration, N0 and levels of the blast waves' convergence study (the paper's, scaled)."""
     from sph1d.problems import blast
 
-    section = Section("Woodward–Colella blast waves (Fig. 1, 2 and the table of orders)", "blast")
-    config = load_config("blast", overrides=list(overrides))
     n0, paper_levels = blast.CONVERGENCE
-    levels = levels or paper_levels
-    n0 = max(20, int(round(n0 * scale)))
+    return load_config("blast", overrides=list(overrides)), max(20, int(round(n0 * scale))), levels or paper_levels
+
+
+def blast_section(outdir: Path, scale: float, grid_schemes: tuple[str, ...], overrides=(), levels=None,
+                  executor=None, stages=None, reference: ReferenceAhead | None = None) -> Section:
+    from sph1d.plotting import error_figure
+
+    section = Section("Woodward–Colella blast waves (Fig. 1, 2 and the table of orders)", "blast")
+    config, n0, levels = blast_study(scale, overrides, levels)
     t0 = time.perf_counter()
     study = convergence_study(config, n0=n0, levels=levels, against="reference", grid_schemes=grid_schemes,
-                              executor=executor, stages=stages)
+                              executor=executor, stages=stages, reference=reference)
     write_convergence_csv(outdir / "convergence.csv", study)
     words = ["sph1d", "converge", "blast", "--n0", str(n0), "--levels", str(levels)]
     words += ["--grid-schemes", *grid_schemes] if grid_schemes else []
@@ -465,11 +470,17 @@ def build_report(outdir: str | Path, *, scale: float = 1.0, grid_schemes=GRID_SC
     outdir.mkdir(parents=True, exist_ok=True)
     provenance = Provenance.here(_command_line(outdir, scale, grid_schemes, overrides, levels, sedov_floor))
     warm = partial(warm_up, load_config("blast", overrides=list(overrides.get("blast", ()))))
-    with make_executor(scheduler, workers, warm=warm, progress=progress) as executor:
-        return _build_report(outdir, scale, grid_schemes, overrides, levels, sedov_floor, provenance, executor, stages)
+    executor = make_executor(scheduler, workers, warm=warm, progress=progress)
+    # the blast waves' reference, the longest computation, starts first, beside the workers' warm-up
+    blast_config, n0, blast_levels = blast_study(scale, overrides.get("blast", ()), levels)
+    ahead = (ReferenceAhead(blast_config, "reference", resolutions(n0, blast_levels)[-1]) if executor.workers > 1
+             else nullcontext())
+    with executor, ahead as reference:
+        return _build_report(outdir, scale, grid_schemes, overrides, levels, sedov_floor, provenance, executor, stages,
+                             reference)
 
 
-def _build_report(outdir, scale, grid_schemes, overrides, levels, sedov_floor, provenance, executor, stages):
+def _build_report(outdir, scale, grid_schemes, overrides, levels, sedov_floor, provenance, executor, stages, reference):
     started = time.perf_counter()
     sections, makers = [], []  # the sections made, and what makes each (filled below, then run in order)
 
@@ -488,8 +499,8 @@ def _build_report(outdir, scale, grid_schemes, overrides, levels, sedov_floor, p
             stages(f"{stage} (convergence study, {done} of {total} parts)", len(sections), len(makers))
 
     # every later section's runs go to the workers first (the point explosion's, the longest, before the rest), to
-    # run beside the blast waves' study, whose reference is computed in this process (its levels and grid schemes
-    # queue behind these runs)
+    # run beside the blast waves' study (its reference started before them, in a process of its own; its levels
+    # and grid schemes queue behind them)
     sedov = ProfileRuns("sedov", scale, executor, floor=sedov_floor, overrides=overrides.get("sedov", ()))
     sod = ProfileRuns("sod", scale, executor, nu=2, overrides=overrides.get("sod", ()))
     noh = ProfileRuns("noh", scale, executor, sizes=list(PAPER["noh_sizes"]), overrides=overrides.get("noh", ()))
@@ -497,7 +508,7 @@ def _build_report(outdir, scale, grid_schemes, overrides, levels, sedov_floor, p
     guderley = ProfileRuns("guderley", scale, executor, overrides=overrides.get("guderley", ()))
     homothermal = ProfileRuns("homothermal", scale, executor, overrides=overrides.get("homothermal", ()))
     makers.append(lambda: blast_section(outdir, scale, tuple(grid_schemes), overrides.get("blast", ()), levels, executor,
-                                        study_part))
+                                        study_part, reference))
     makers.append(lambda: profile_section(
         "Spherical Riemann problem (Fig. 3)", "sod", sod, outdir, scale, figure="fig3_sod_spherical.png",
         caption=lambda ns, t: (f"Fig. 3. The spherical Riemann problem at t = {t}: velocity, density, pressure and specific "

@@ -13,6 +13,7 @@ same N (cells), for the paper's error-versus-h chart.
 from __future__ import annotations
 
 import csv
+import multiprocessing
 import os
 from contextlib import nullcontext
 from dataclasses import dataclass, field
@@ -27,7 +28,7 @@ from sph1d.engine.preflight import check_memory
 from sph1d.verify.analysis import l1_norm, practical_orders, smoothed
 from sph1d.verify.comparison import ExactComparison, Profile, ReferenceComparison, comparison_for
 from sph1d.config import Config, ConfigError, apply_overrides
-from sph1d.verify.executor import make_executor
+from sph1d.verify.executor import call, make_executor
 from sph1d.state import ParticleState
 
 
@@ -105,8 +106,15 @@ def warm_up(config: Config) -> None:
     run_one(tiny)
 
 
-def _reference(config: Config, against: str, finest: int):
-    """The exact or high-resolution grid reference at the end time."""
+def _reference(config: Config, against: str, finest: int) -> tuple[str, Profile]:
+    """The label and the profile at the end time of the exact or high-resolution grid reference."""
+    comparison = reference_comparison(config, against, finest)
+    return comparison.label, comparison.profiles([config.time.t_end])[0]
+
+
+def reference_comparison(config: Config, against: str, finest: int):
+    """The exact solution (16 points per particle of the finest run) or the grid reference (at least 4 cells
+    per particle) that a study measures against, nothing computed yet; a ConfigError if there is none."""
     from sph1d.model.initial import initial_state
     from sph1d.model.setup import physical_setup
 
@@ -122,13 +130,62 @@ def _reference(config: Config, against: str, finest: int):
     elif isinstance(comparison, ReferenceComparison):
         comparison.cells = max(config.problem.reference_cells, 2 ** int(np.ceil(np.log2(4 * finest))))
         comparison.label = f"reference ({comparison.scheme}, {comparison.cells} cells)"
-    return comparison, comparison.profiles([config.time.t_end])[0]
+    return comparison
+
+
+def _reference_item(item) -> tuple[str, Profile]:
+    return _reference(*item)
+
+
+def _send_reference(connection, config: Config, against: str, finest: int) -> None:
+    """In the process of a :class:`ReferenceAhead`: the reference's outcome, sent back."""
+    connection.send(call(_reference_item, (config, against, finest)))
+    connection.close()
+
+
+class ReferenceAhead:
+    """The reference of a convergence study, computed in a process of its own from now on (it lands in the
+    reference cache too): a fresh cache's long grid reference then runs beside the compiling and the runs
+    of this process and its workers.  :meth:`result` waits for it; :meth:`close` ends the process."""
+
+    def __init__(self, config: Config, against: str, finest: int):
+        context = multiprocessing.get_context()
+        self._receive, send = context.Pipe(duplex=False)
+        self._process = context.Process(target=_send_reference, args=(send, config, against, finest), daemon=True,
+                                        name="sph1d reference")
+        self._process.start()
+        send.close()
+
+    def result(self) -> tuple[str, Profile]:
+        """(label, profile) of the reference; its error is raised here."""
+        try:
+            outcome = self._receive.recv()
+        except EOFError:
+            self._process.join()
+            raise RuntimeError(f"the process computing the reference ended without an answer "
+                               f"(exit code {self._process.exitcode})") from None
+        self._process.join()
+        return outcome.unwrap()
+
+    def close(self) -> None:
+        if self._process.is_alive():
+            self._process.terminate()
+        self._process.join()
+        self._receive.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
 
 
 def convergence_study(config: Config, *, n0: int, levels: int, against: str = "auto",
                       grid_schemes: tuple[str, ...] = (), workers: int | None = None,
                       scheduler: str | None = None, executor=None, progress: bool = True,
-                      stages: Callable[[str, int, int], None] | None = None) -> ConvergenceResult:
+                      stages: Callable[[str, int, int], None] | None = None,
+                      reference: ReferenceAhead | None = None) -> ConvergenceResult:
     """Run ``config`` at N_k = n0 2^(k-1) and measure L1(rho) against one reference.
 
     The runs go to ``executor`` if given, else to one made by
@@ -136,10 +193,14 @@ def convergence_study(config: Config, *, n0: int, levels: int, against: str = "a
     (by default local worker processes, no more than the levels; ``progress``:
     its bar).  The levels and the grid schemes need the reference only for
     their errors: they are handed to the executor first and run beside it.
+    On more than one worker the reference is computed in a process of its
+    own (:class:`ReferenceAhead`, or the one given as ``reference``, started
+    earlier), beside the workers' warm-up and runs.
     ``stages(stage, done, total)`` is called before the reference and as each
     part ends (the reference, each level, each grid scheme).
     """
     ns = resolutions(n0, levels)
+    reference_comparison(config, against, ns[-1])  # that there is one, before any run starts
     total = 1 + len(ns) + len(grid_schemes)
     done = [0]
 
@@ -149,10 +210,12 @@ def convergence_study(config: Config, *, n0: int, levels: int, against: str = "a
             stages(stage, done[0], total)
 
     own = executor is None
-    if own:  # before the reference compiles anything: an empty cache is then compiled once, here
+    if own:
         executor = make_executor(scheduler, workers or min(len(ns), os.cpu_count() or 1), warm=partial(warm_up, config),
                                  progress=progress)
-    with executor if own else nullcontext(executor):
+    if reference is None and executor.workers > 1:
+        reference = ReferenceAhead(config, against, ns[-1])
+    with executor if own else nullcontext(executor), reference or nullcontext():
         # the levels and the grid schemes need the reference only for their errors: they go to the workers
         # first, to run beside it
         configs = level_configs(config, ns, executor.workers)[::-1]  # the longest first
@@ -162,14 +225,14 @@ def convergence_study(config: Config, *, n0: int, levels: int, against: str = "a
         if stages is not None:
             beside = " (the levels run beside it)" if levels.started else ""
             stages(f"the reference solution, under way{beside}", 0, total)
-        comparison, profile = _reference(config, against, ns[-1])
-        ended(f"the {comparison.label}")
+        label, profile = reference.result() if reference else _reference(config, against, ns[-1])
+        ended(f"the {label}")
         runs = levels.results(done=lambda k: ended(f"N = {configs[k].particles.n}"))[::-1]
         grid_profiles = grids.results()
     errors = [density_error(run.final, profile, config, run.ends) for run in runs]
     width = config.geometry.r_max - config.geometry.r_min
     result = ConvergenceResult(
-        n=ns, l1=errors, orders=list(practical_orders(errors)), reference_label=comparison.label,
+        n=ns, l1=errors, orders=list(practical_orders(errors)), reference_label=label,
         spacing=[width / n for n in ns], profile=profile, runs=runs,
     )
     for k, scheme in enumerate(grid_schemes):
