@@ -76,6 +76,8 @@ nav:
       - Where sph1d departs from the paper: reproduction.md
       - The figures: gallery/index.md
       - The report: gallery/report.md
+      - "The paper's scheme beside best": gallery/schemes/index.md
+      - "Its report": gallery/schemes/report.md
   - Physics and numerics:
       - The SPH engine: engine.md
       - Speed: speed.md

@@ -2,6 +2,7 @@
 
     python docs/tools/make_gallery.py              # the paper's sizes (a few minutes)
     python docs/tools/make_gallery.py --scale 0.1  # a quick look
+    python docs/tools/make_gallery.py --schemes paper best   # the two schemes side by side, in docs/gallery/schemes/
 
 runs ``sph1d paper`` (:func:`sph1d.verify.paper.build_report`) into
 docs/gallery/, keeps report.md and the figures (palette PNGs, to keep the
@@ -31,15 +32,19 @@ def shrink(path: Path, colours: int = 128) -> None:
     small.save(path, optimize=True)
 
 
-def index_page(sections, seconds: float, scale: float) -> str:
+def index_page(sections, seconds: float, scale: float, schemes=None) -> str:
     """The gallery page: each figure and its caption, linked to its section of the report."""
     from markdown.extensions.toc import slugify
 
-    lines = ["# The paper's figures, reproduced", "",
-             f"Every figure of Zubov & Lebedev as `sph1d paper{' --scale %g' % scale if scale != 1 else ''}` draws it "
+    options = (f" --scale {scale:g}" if scale != 1 else "") + (f" --schemes {' '.join(schemes)}" if schemes else "")
+    up = "../" * (2 if schemes else 1)
+    title = (f"# The paper's figures with the schemes {' and '.join(f'`{s}`' for s in schemes)}, side by side"
+             if schemes else "# The paper's figures, reproduced")
+    lines = [title, "",
+             f"Every figure of Zubov & Lebedev as `sph1d paper{options}` draws it "
              f"({seconds:.0f} s on the machine named in the [report](report.md), which holds the numbers, the commands "
-             "and the comments). Made by `python docs/tools/make_gallery.py`; where sph1d departs from the paper and why: "
-             "[Reproducing the paper](../reproduction.md).", ""]
+             f"and the comments). Made by `python docs/tools/make_gallery.py{options}`; where "
+             f"sph1d departs from the paper and why: [Reproducing the paper]({up}reproduction.md).", ""]
     for section in sections:
         anchor = slugify(section.title, "-")
         lines += [f"## {section.title}", ""]
@@ -53,23 +58,27 @@ def index_page(sections, seconds: float, scale: float) -> str:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scale", type=float, default=1.0, help="multiply every particle count (default 1: the paper's)")
+    parser.add_argument("--schemes", nargs="+", metavar="SCHEME",
+                        help="the named schemes side by side (sph1d paper --schemes), into docs/gallery/schemes/")
     args = parser.parse_args(argv)
     from sph1d.verify.paper import build_report
 
     os.chdir(ROOT)
-    GALLERY.mkdir(exist_ok=True)
-    for old in GALLERY.iterdir():
-        old.unlink()
-    sections, seconds = build_report(GALLERY, scale=args.scale)
+    gallery = GALLERY / "schemes" if args.schemes else GALLERY
+    gallery.mkdir(exist_ok=True)
+    for old in gallery.iterdir():
+        if old.is_file():
+            old.unlink()
+    sections, seconds = build_report(gallery, scale=args.scale, schemes=args.schemes)
     figures = {figure.file for section in sections for figure in section.figures}
-    for path in GALLERY.iterdir():
+    for path in gallery.iterdir():
         if path.name in figures:
             shrink(path)
-        elif path.name not in KEEP:
+        elif path.name not in KEEP and path.is_file():
             path.unlink()
-    (GALLERY / "index.md").write_text(index_page(sections, seconds, args.scale), encoding="utf-8")
-    total = sum(p.stat().st_size for p in GALLERY.iterdir())
-    print(f"wrote {GALLERY}: {len(figures)} figures, {total / 1e6:.2f} MB")
+    (gallery / "index.md").write_text(index_page(sections, seconds, args.scale, args.schemes), encoding="utf-8")
+    total = sum(p.stat().st_size for p in gallery.iterdir() if p.is_file())
+    print(f"wrote {gallery}: {len(figures)} figures, {total / 1e6:.2f} MB")
     return 0
 
 

@@ -94,7 +94,8 @@ EXAMPLES = {
     "converge": """examples:
   sph1d converge sod --n0 100 --levels 4
   sph1d converge blast --grid-schemes         the paper's study, with the grid schemes""",
-    "paper": "examples:\n  sph1d paper --scale 0.1 -o quick     a quick look\n  sph1d paper -o paper",
+    "paper": ("examples:\n  sph1d paper --scale 0.1 -o quick     a quick look\n  sph1d paper -o paper\n"
+              "  sph1d paper --schemes paper best -o both   the paper's scheme beside sph1d's best"),
     "sweep": """examples:
   sph1d sweep blast --vary sph.alpha=0.5,1,2 --vary n=500,1000 -o alpha_sweep
   sph1d sweep examples/blast_sweep.toml --scheduler tcp://127.0.0.1:8786""",
@@ -180,6 +181,9 @@ def build_parser() -> argparse.ArgumentParser:
     paper = sub.add_parser("paper", help="reproduce every figure and table of Zubov & Lebedev; write report.md/.html")
     paper.add_argument("-o", "--outdir", default="paper", help="output directory (default: paper)")
     paper.add_argument("--scale", type=float, default=1.0, help="multiply every particle count (e.g. 0.1 for a quick look)")
+    paper.add_argument("--schemes", nargs="+", metavar="SCHEME",
+                       help="run every problem with each of these named schemes, side by side in every table and figure "
+                            "(e.g. paper best; sph1d list --schemes); default: the problems' own configuration")
     _executor_args(paper)
 
     ref = sub.add_parser("reference", help="write the grid reference solution of a problem as a table r,rho,u,p,e")
@@ -609,13 +613,15 @@ def cmd_paper(args) -> int:
     progress = StageBar("paper")
     try:
         sections, total = build_report(args.outdir, scale=args.scale, scheduler=args.scheduler, workers=args.workers,
-                                       progress=False, stages=progress)
+                                       progress=False, stages=progress, schemes=args.schemes)
     finally:
         progress.close()
     for section in sections:
         print(f"{section.title}  ({section.seconds:.0f} s)")
-        for what, paper, ours, comment in section.rows:
-            print(f"  {what:<44} paper: {paper:<26} sph1d: {ours}" + (f"  ({comment})" if comment else ""))
+        for row in section.rows:
+            quantity, paper, *ours, comment = row.cells()
+            values = "; ".join(f"{name}: {value}" for name, value in zip(section.columns, ours))
+            print(f"  {quantity:<44} paper: {paper:<26} {values}" + (f"  ({comment})" if comment else ""))
     print(f"wrote {Path(args.outdir) / 'report.md'}, {Path(args.outdir) / 'report.html'} in {total:.0f} s")
     return 0
 

@@ -2,7 +2,9 @@
 
 A :class:`Section` is one problem: rows of (quantity, the paper's value,
 sph1d's value, a comment where they differ), figures with captions, the
-commands that repeat it and the time it took.  :class:`Provenance` says
+commands that repeat it and the time it took.  :func:`side_by_side` makes
+one section of the same section made with several schemes: a column of
+sph1d's values for each, their figures beside each other.  :class:`Provenance` says
 what made the report: the code version, the machine, the date and the
 command.  :func:`write_markdown` and :func:`write_html` render the same
 content; neither computes anything.
@@ -24,12 +26,18 @@ NOT_RESOLVED = "not resolved"
 
 
 class Row(NamedTuple):
-    """One line of a section's table."""
+    """One line of a section's table: ``sph1d`` is one value, or one per column of the section
+    (:attr:`Section.columns`)."""
 
     quantity: str
     paper: str
-    sph1d: str
+    sph1d: str | tuple[str, ...]
     comment: str = ""
+
+    def cells(self) -> list[str]:
+        """The cells of the line: quantity, paper, each of sph1d's values, comment."""
+        values = self.sph1d if isinstance(self.sph1d, tuple) else (self.sph1d,)
+        return [self.quantity, self.paper, *values, self.comment]
 
 
 @dataclass
@@ -62,12 +70,67 @@ class Section:
     notes: list[str] = field(default_factory=list)
     seconds: float = 0.0  # the wall time of making the section
     ran_ahead: bool = False  # its runs went to the workers earlier, beside the sections before it
+    columns: tuple[str, ...] = ("sph1d",)  # the headers of sph1d's values
+    beside: int = 1  # figures side by side in a line (one per scheme)
 
     def took(self) -> str:
         """The sentence on the section's time."""
         if self.ran_ahead:
             return f"This section took {self.seconds:.0f} s after its runs, which ran beside the sections before it."
         return f"This section took {self.seconds:.0f} s."
+
+
+MISSING = "—"
+
+
+def side_by_side(sections: list[Section], columns: list[str]) -> Section:
+    """One section of ``sections``, the same section made once for each of ``columns`` (its schemes).
+
+    A quantity measured in any of them is a line, with each one's value in
+    its column ("—" where it has none), the paper's value of the first
+    that has the line, and their comments (one said once if all say it,
+    else each after its column's name).  The commands, notes and figures
+    are those of each in turn (a note said by all of them once), the
+    figures of the k-th place beside each other.
+    """
+    rows: dict[str, dict[int, Row]] = {}
+    order: list[str] = []  # each section's lines in its order; a line new to the table goes after its predecessor
+    for k, section in enumerate(sections):  # there and after the lines of the sections before that this one lacks
+        mine = {row.quantity for row in section.rows}
+        at = 0
+        for row in section.rows:
+            if row.quantity not in rows:
+                while at < len(order) and order[at] not in mine:
+                    at += 1
+                order.insert(at, row.quantity)
+            at = order.index(row.quantity) + 1
+            rows.setdefault(row.quantity, {})[k] = row
+    merged = []
+    for quantity in order:
+        found = rows[quantity]
+        comments = [found[k].comment if k in found else "" for k in range(len(sections))]
+        if len(set(comments)) == 1:
+            comment = comments[0]
+        else:
+            comment = "; ".join(f"{columns[k]}: {c}" for k, c in enumerate(comments) if c)
+        first = found[min(found)]
+        merged.append(Row(quantity, first.paper, tuple(found[k].sph1d if k in found else MISSING
+                                                       for k in range(len(sections))), comment))
+    notes = []
+    for k, section in enumerate(sections):
+        for note in section.notes:
+            shared = all(note in other.notes for other in sections)
+            if not shared:
+                notes.append(f"{columns[k]}: {note}")
+            elif note not in notes:
+                notes.append(note)
+    places = max(len(section.figures) for section in sections)
+    figures = [section.figures[p] for p in range(places) for section in sections if p < len(section.figures)]
+    aligned = all(len(section.figures) == places for section in sections)  # else one figure a line
+    first = sections[0]
+    return Section(first.title, first.anchor, commands=[c for s in sections for c in s.commands], rows=merged,
+                   figures=figures, notes=notes, ran_ahead=any(s.ran_ahead for s in sections),
+                   columns=tuple(f"sph1d, {name}" for name in columns), beside=len(sections) if aligned else 1)
 
 
 def number(value: float, spec: str, missing: str = NOT_RESOLVED) -> str:
@@ -133,9 +196,10 @@ def write_markdown(path: Path, title: str, intro: str, sections: list[Section], 
     lines += [f"- **{label}**: " + (f"`{value}`" if label == "command" else value) for label, value in provenance.lines(seconds)]
     lines.append("")
     for s in sections:
+        header = ["quantity", "paper", *s.columns, "comment"]
         lines += [f"## {s.title}", "", f"Reproduce: {_reproduce(s)}. {s.took()}", "",
-                  "| quantity | paper | sph1d | comment |", "|---|---|---|---|"]
-        lines += ["| " + " | ".join(cell.replace("|", "\\|") for cell in row) + " |" for row in s.rows]
+                  "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+        lines += ["| " + " | ".join(cell.replace("|", "\\|") for cell in row.cells()) + " |" for row in s.rows]
         lines.append("")
         for note in s.notes:
             lines += [note, ""]
@@ -148,10 +212,11 @@ STYLE = """
 body{font-family:Georgia,serif;max-width:62em;margin:2em auto;padding:0 1em;line-height:1.45;color:#222}
 h1{font-size:1.7em}h2{margin-top:2em;border-bottom:1px solid #ccc}
 table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:3px 8px;vertical-align:top}
-th{background:#eee;text-align:left}td:nth-child(4){color:#555;font-size:.92em}
+th{background:#eee;text-align:left}td:last-child{color:#555;font-size:.92em}
 table.provenance td:first-child{font-weight:bold;white-space:nowrap}
 code{font-size:.92em;background:#f3f3f3;padding:0 3px}
 figure{margin:1.5em 0}figure img{max-width:100%;border:1px solid #ddd}
+div.beside{display:flex;gap:1em}div.beside figure{flex:1;min-width:0}
 figcaption{font-size:.95em;color:#333;margin-top:.3em}
 nav li{margin:.1em 0}
 """
@@ -176,11 +241,16 @@ def write_html(path: Path, title: str, intro: str, sections: list[Section], prov
     for s in sections:
         parts.append(f"<h2 id='{s.anchor}'>{e(s.title)}</h2>")
         parts.append(f"<p>Reproduce: {code(_reproduce(s))}. {e(s.took())}</p>")
-        parts.append("<table><tr><th>quantity</th><th>paper</th><th>sph1d</th><th>comment</th></tr>")
-        parts += ["<tr>" + "".join(f"<td>{code(cell)}</td>" for cell in row) + "</tr>" for row in s.rows]
+        header = ["quantity", "paper", *s.columns, "comment"]
+        parts.append("<table><tr>" + "".join(f"<th>{e(cell)}</th>" for cell in header) + "</tr>")
+        parts += ["<tr>" + "".join(f"<td>{code(cell)}</td>" for cell in row.cells()) + "</tr>" for row in s.rows]
         parts.append("</table>")
         parts += [f"<p>{code(note)}</p>" for note in s.notes]
-        parts += [f"<figure><img src='{e(f.file)}' alt='{e(f.caption)}'><figcaption>{code(f.caption)}</figcaption></figure>"
-                  for f in s.figures]
+        figures = [f"<figure><img src='{e(f.file)}' alt='{e(f.caption)}'><figcaption>{code(f.caption)}</figcaption></figure>"
+                   for f in s.figures]
+        if s.beside > 1:  # the schemes' figures of one place in a line
+            lines = [figures[k:k + s.beside] for k in range(0, len(figures), s.beside)]
+            figures = ["<div class='beside'>" + "".join(line) + "</div>" if len(line) > 1 else line[0] for line in lines]
+        parts += figures
     parts.append("</body></html>")
     path.write_text("\n".join(parts), encoding="utf-8")
