@@ -61,6 +61,9 @@ def readable(symbol: str) -> str:
     parts, rest = [], match.group(1)
     while rest:
         length = re.match(r"\d+", rest)
+        if length is None:  # a part without a length prefix (numba's mangling of some closures): the rest as is
+            parts.append(rest)
+            break
         size, rest = int(length.group()), rest[length.end():]
         parts.append(rest[:size])
         rest = rest[size:]
