@@ -489,31 +489,37 @@ def _chunk_close(W, P, eos_params, p, c, lo, hi, g, n_left, nx, dtick, into):
     chunk_spans, k_max = _chunk_spans(W, c, lo, hi, g, n, P.chunk, n_left, nx)
     tile_rates(W.X, QN, W.pairs, W.K, chunk_spans, nx, n_left, n_left + n, lo, hi, k_max, P)
     half = 0.5 * ((C[CT1, c] - C[CT0, c]) * dtick)
+    # one loop per kind of work, each over contiguous rows (SIMD code where it has no running sum)
     work_left = 0.0
     work_right = 0.0
     for i in range(lo, hi):
         work_left += half * (Q[QPL, i] + QN[QPL, i])
         work_right += half * (Q[QPR, i] + QN[QPR, i])
+    for i in range(lo, hi):
         S[SR, i] = E[SR, i]
         S[SU, i] = H[HU, i] + half * QN[QU, i]
         S[SE, i] = H[HE, i] + half * QN[QE, i]
         S[SRHO, i] = E[SRHO, i]
         S[SH, i] = E[SH, i]
         S[SS, i] = E[SS, i]
-        for row in range(QN.shape[0]):
+    for row in range(QN.shape[0]):
+        for i in range(lo, hi):
             Q[row, i] = QN[row, i]
     sums[0, p] = work_left
     sums[1, p] = work_right
     eos_rows(P, eos_params, S, lo, hi)
-    dt_want = np.inf
-    at = lo
+    want = np.empty(hi - lo)
     bad = 0
     for i in range(lo, hi):
-        want = _dt_wanted(P, S, Q, i)
-        if want < dt_want:
-            dt_want = want
-            at = i
+        want[i - lo] = _dt_wanted(P, S, Q, i)
+    for i in range(lo, hi):
         bad |= checks(P, S[SR, i], S[SU, i], S[SRHO, i], S[SE, i], S[SP, i])
+    dt_want = np.inf
+    at = lo
+    for i in range(lo, hi):  # the first particle that asks for the smallest step
+        if want[i - lo] < dt_want:
+            dt_want = want[i - lo]
+            at = i
     flags[p] = bad
     wanted[p] = dt_want
     where[p] = at
