@@ -90,6 +90,7 @@ class BlockWork(NamedTuple):
     report: np.ndarray  # (SUBSTEP_REPORT,): what a substep reports (slots of sph.layout)
     pairs: np.ndarray  # (1, 0): no c_ij kept (the compatible energy update is not in the block steps)
     K: np.ndarray  # (3, KEPT_OFFSETS + 1, width of X): the sphere's averaged kernels, kept from density to rates
+    want: np.ndarray  # (n,): the step each particle of an active chunk asks for (scratch of its closing kick)
 
 
 def block_work(n: int, chunk: int, ghosts: int, kernels: bool = False) -> BlockWork:
@@ -102,7 +103,7 @@ def block_work(n: int, chunk: int, ghosts: int, kernels: bool = False) -> BlockW
         C=np.zeros((4, nc), dtype=np.int64), E=np.zeros((len(STATE_ROWS), n)), QN=np.zeros((len(RATE_ROWS), n)),
         X=np.zeros((NX, width)), reach=np.zeros(width, dtype=np.int64), levels=np.zeros(nc, dtype=np.int64),
         marks=np.zeros(nc, dtype=np.int64), report=np.zeros(SUBSTEP_REPORT), pairs=np.zeros((1, 0)),
-        K=kept_kernels(width, kernels),
+        K=kept_kernels(width, kernels), want=np.zeros(n),
     )
 
 
@@ -508,17 +509,17 @@ def _chunk_close(W, P, eos_params, p, c, lo, hi, g, n_left, nx, dtick, into):
     sums[0, p] = work_left
     sums[1, p] = work_right
     eos_rows(P, eos_params, S, lo, hi)
-    want = np.empty(hi - lo)
+    want = W.want
     bad = 0
     for i in range(lo, hi):
-        want[i - lo] = _dt_wanted(P, S, Q, i)
+        want[i] = _dt_wanted(P, S, Q, i)
     for i in range(lo, hi):
         bad |= checks(P, S[SR, i], S[SU, i], S[SRHO, i], S[SE, i], S[SP, i])
     dt_want = np.inf
     at = lo
     for i in range(lo, hi):  # the first particle that asks for the smallest step
-        if want[i - lo] < dt_want:
-            dt_want = want[i - lo]
+        if want[i] < dt_want:
+            dt_want = want[i]
             at = i
     flags[p] = bad
     wanted[p] = dt_want

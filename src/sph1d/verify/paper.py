@@ -382,7 +382,10 @@ def profile_section(title, anchor, work: ProfileRuns, outdir, scale, *, fields=N
         stopped = isinstance(result, StoppedRun)
         if not stopped:
             results.append((config, simulation, result))
-        shown = [result.last_state] if stopped else result.snapshots[1:]
+        if stopped:  # its last good state, if the error kept one
+            shown = [result.last_state] if result.last_state is not None else []
+        else:
+            shown = result.snapshots[1:]
         solved, cached = _solutions(simulation, [state.t for state in shown])
         for state, profile in zip(shown, solved or [None] * len(shown)):
             label = f"SPH, N = {config.particles.n}" + (f", t = {state.t:g}" if len(shown) > 1 else "")
@@ -408,7 +411,10 @@ def profile_section(title, anchor, work: ProfileRuns, outdir, scale, *, fields=N
         section.rows.append(Row(f"run, N = {config.particles.n}", "—", f"{result.steps} steps, {result.wall_time:.1f} s{energy}"))
     for statement in statements if results else ():
         section.rows += statement(results)
-    times = [state.t for state in results[-1][2].snapshots[1:]] if results else [state.t for state, _ in states]
+    if results:
+        times = [state.t for state in results[-1][2].snapshots[1:]]
+    else:  # every run stopped: the times of their last states
+        times = [state.t for state, _ in states] or [configs[-1].time.t_end]
     t0 = time.perf_counter()
     name, text = _tagged(figure, caption([c.particles.n for c in configs], _times(times)), work.scheme)
     section.figures.append(_figure(outdir, name, text, states, references, fields=fields))
@@ -545,12 +551,9 @@ def spheral_noh_rows(results, spheral_size) -> list[Row]:
         return window_mean_error(final.r, final.rho, exact, r_min, r_max)
 
     (config, simulation, result), = spheral_size
-    n, theirs = config.particles.n, SPHERAL_NOH["value"]
-    if isinstance(result, StoppedRun):
-        own = float("nan")
-    else:
-        own = measure(simulation, result)
-    if isinstance(result, StoppedRun):
+    n, theirs, stopped = config.particles.n, SPHERAL_NOH["value"], isinstance(result, StoppedRun)
+    own = float("nan") if stopped else measure(simulation, result)
+    if stopped:
         comment = ""
     elif n != SPHERAL_NOH["n"]:
         comment = f"N = {n}, not Spheral's {SPHERAL_NOH['n']}: not comparable"
@@ -561,7 +564,7 @@ def spheral_noh_rows(results, spheral_size) -> list[Row]:
     else:
         comment = ""
     rows = [Row(f"{quantity}, N = {n} (Spheral's regression test)", f"LLNL Spheral: {theirs:g} (not in the paper)",
-                result.said() if isinstance(result, StoppedRun) else number(own, ".3g"), comment)]
+                result.said() if stopped else number(own, ".3g"), comment)]
     rows += [Row(f"{quantity}, N = {config.particles.n}", "—", number(measure(simulation, result), ".3g"))
              for config, simulation, result in results]
     return rows
