@@ -1,5 +1,5 @@
 """What each ingredient beyond the paper costs per step: the radial viscosity, the conductivity, the
-compatible energy update, the viscosity switch (each on top of the classic scheme), and the best scheme, on
+compatible energy update, the viscosity switch of each kind (each on top of the classic scheme), and the best scheme, on
 the fused global steps.
 
     python benchmarks/bench_ingredients.py [--n 4000] [--repeat 3]
@@ -26,6 +26,7 @@ INGREDIENTS = {  # each on top of the classic scheme
     "conductivity 1": ["sph.scheme=classic", "sph.conductivity=1.0"],
     "compatible energy": ["sph.scheme=classic", "sph.energy=compatible"],
     "viscosity switch": ["sph.scheme=classic", "sph.switch_floor=0.1"],
+    "switch, Cullen-Dehnen": ["sph.scheme=classic", "sph.switch_floor=0.1", "sph.switch=cullen_dehnen"],
     "scheme best": ["sph.scheme=best"],
 }
 CASES = {  # problem, nu, end time for about 200 steps at N = 4000 (scaled by 4000 / N)
@@ -52,7 +53,7 @@ def main() -> None:
     parser.add_argument("--n", type=int, default=4000)
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
-    print(f"{'case':<12} {'ingredient':<20} {'steps':>6} {'us/step':>9} {'ratio':>6} {'energy':>10}")
+    print(f"{'case':<12} {'ingredient':<22} {'steps':>6} {'us/step':>9} {'ratio':>6} {'energy':>10}")
     for case, (problem, nu, t_end) in CASES.items():
         t_end *= 4000 / args.n
         base = None
@@ -61,7 +62,7 @@ def main() -> None:
             wall, steps, energy = per_step(problem, nu, args.n, t_end, overrides, args.repeat)
             us = 1e6 * wall / steps
             base = base or us
-            print(f"{case:<12} {name:<20} {steps:>6} {us:>9.1f} {us / base:>6.2f} {energy:>+10.1e}", flush=True)
+            print(f"{case:<12} {name:<22} {steps:>6} {us:>9.1f} {us / base:>6.2f} {energy:>+10.1e}", flush=True)
 
 
 if __name__ == "__main__":

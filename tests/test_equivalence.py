@@ -41,7 +41,7 @@ STEPS = 5
 N = 40
 
 
-def _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph, viscosity, conductivity, switch):
+def _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph, viscosity, conductivity, switch, kind):
     r_min = 0.0 if (left == "centre" or nu == 0) else 1.0
     r_max, middle = r_min + 1.0, r_min + 0.5
     if eos == "isothermal":
@@ -57,11 +57,14 @@ def _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph, visc
         f"boundaries.right_velocity={-0.2 if right == 'piston' else 0.0}",
         "eos.p_inf=0.1", "problem.compare=none", "engine.threads=1", "time.block_size=16",
         f"sph.viscosity={viscosity}", f"sph.conductivity={conductivity}", f"sph.switch_floor={switch}",
+        f"sph.switch={kind}",
         "sph.energy=standard",  # the plain path's (auto would be compatible on the fused steps only)
     ]
 
 
 DEFAULT_KERNEL = sph1d.default_config("custom").sph.kernel
+# the viscosity switch's (floor, kind) in the rotation: off, and each kind on
+SWITCHES = ((1.0, "morris_monaghan"), (0.2, "morris_monaghan"), (0.2, "cullen_dehnen"))
 
 
 def _by_default(stepper, nu, kernel, formulation, switch) -> bool:
@@ -82,20 +85,21 @@ def _generate():
     formulation, the switch's floor); EOS, XSPH, viscosity, conductivity and the viscosity switch rotate so
     that each of their values is paired with each path."""
     cases = []
-    rotation = itertools.cycle(itertools.product(names.EOS, (0.0, 0.5), names.VISCOSITIES, (0.0, 1.0), (1.0, 0.2)))
+    rotation = itertools.cycle(itertools.product(names.EOS, (0.0, 0.5), names.VISCOSITIES, (0.0, 1.0), SWITCHES))
     for nu, kernel, formulation, integrator, left, right in itertools.product(
             (0, 1, 2), names.KERNELS, names.FORMULATIONS, names.INTEGRATORS, names.BOUNDARIES, names.BOUNDARIES):
         if nu == 0 and formulation != names.FORMULATIONS.name(0):
             continue  # for nu = 0 the formulations are the same scheme
-        eos, xsph, viscosity, conductivity, switch = next(rotation)
+        eos, xsph, viscosity, conductivity, (switch, kind) = next(rotation)
         overrides = _overrides(nu, kernel, formulation, integrator, left, right, eos, xsph, viscosity, conductivity,
-                               switch)
+                               switch, kind)
         try:
             config = sph1d.load_config("custom", nu=nu, n=N, overrides=overrides)
         except ConfigError:
             continue  # a combination the configuration refuses (e.g. a centre on the right)
         steppers = {stepper for stepper in (FusedStepper, BlockStepper) if _runs_on(stepper, config)}
-        name = f"nu{nu}-{kernel}-{formulation}-{integrator}-{left}-{right}-{eos}-{viscosity}-c{conductivity}-s{switch}"
+        name = (f"nu{nu}-{kernel}-{formulation}-{integrator}-{left}-{right}-{eos}-{viscosity}-c{conductivity}-s{switch}"
+                + ("-cd" if switch < 1.0 and kind == "cullen_dehnen" else ""))
         cases.append((nu, overrides, name, steppers, kernel, formulation, switch))
     return cases
 
@@ -141,6 +145,9 @@ def test_the_cases_cover_every_registered_name():
     assert seen["sph.viscosity"] == set(names.VISCOSITIES)
     assert seen["sph.conductivity"] == {"0.0", "1.0"}
     assert seen["sph.switch_floor"] == {"1.0", "0.2"}
+    switched = {kind for case in CASES for kind in names.SWITCHES if "sph.switch_floor=0.2" in case.values[1]
+                and f"sph.switch={kind}" in case.values[1]}
+    assert switched == set(names.SWITCHES)
     assert FUSED_CASES and BLOCK_CASES
     default = [case for case in CASES if not case.marks]
     kernels = {item.split("=", 1)[1] for case in default for item in case.values[1] if item.startswith("sph.kernel=")}
@@ -319,7 +326,8 @@ def test_kept_tiles_beside_a_tile_of_the_gather_loops_read_the_kernels_it_kept()
     """Offset -k of a tile reads the pairs whose left particle is in the tile to its left, which keeps them
     even where a wider pair sends it to the gather loops: a tenfold density jump of equal-mass shells puts
     pairs 7 and more apart in the tiles at the jump only; fused and plain steps agree to the bit."""
-    overrides = [*_overrides(2, "cubic", "omang", "leapfrog", "centre", "wall", "ideal", 0.0, "radial", 0.0, 1.0),
+    overrides = [*_overrides(2, "cubic", "omang", "leapfrog", "centre", "wall", "ideal", 0.0, "radial", 0.0,
+                             1.0, "morris_monaghan"),
                  "particles.spacing=equal-mass",
                  "initial.regions=[{r_max=0.5, density=1.0, pressure=1.0}, {r_max=1.0, density=0.1, pressure=1.0}]"]
     runs = {}

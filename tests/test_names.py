@@ -59,6 +59,7 @@ CHOICES = {
     ("sph", "kernel"): names.KERNELS,
     ("sph", "viscosity"): names.VISCOSITIES,
     ("sph", "energy"): names.ENERGIES,
+    ("sph", "switch"): names.SWITCHES,
     ("sph", "density"): names.DENSITIES,
     ("sph", "smoothing"): names.SMOOTHINGS,
     ("sph", "scheme"): names.SCHEMES,

@@ -157,11 +157,12 @@ class SPHSection:
                                 "paper formulation: averaged kernel where r < axis_factor * h (the paper: 2)")
     conductivity: float = option(_BY_DEFAULT["sph.conductivity"],
                                  "artificial conductivity coefficient (0 = off; Price 2008)")
+    switch: str = choice(names.SWITCHES, _BY_DEFAULT["sph.switch"], "viscosity switch, where sph.switch_floor < 1")
     switch_floor: float = option(_BY_DEFAULT["sph.switch_floor"],
-                                 "viscosity switch (Morris & Monaghan 1997): the floor in (0, 1] to which each "
-                                 "particle's factor of the viscosity decays away from compression (1 = off)")
+                                 "viscosity switch: the floor in (0, 1] to which each particle's factor of the "
+                                 "viscosity decays away from shocks (1 = off)")
     switch_decay: float = option(_BY_DEFAULT["sph.switch_decay"],
-                                 "viscosity switch: its decay rate toward the floor, in units of c / h")
+                                 "viscosity switch: its decay rate, in units of c / h")
     xsph: float = option(0.0, "XSPH particle-motion factor epsilon (0 = off; the paper uses it for blast waves)")
 
 

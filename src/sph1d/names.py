@@ -117,6 +117,11 @@ ENERGIES = Names("sph.energy", {
     "auto": "compatible where the fused global steps run, standard elsewhere (block steps, the plain path)",
 })
 
+SWITCHES = Names("sph.switch", {
+    "morris_monaghan": "driven by the compression -div u (Morris & Monaghan 1997)",
+    "cullen_dehnen": "driven by the rate of compression -D(div u)/Dt, which sees a shock coming (Cullen & Dehnen 2010)",
+})
+
 KERNELS = Names("sph.kernel", {
     "cubic": "M4 B-spline",
     "quintic": "M6 B-spline",

@@ -21,7 +21,8 @@ to round-off) is not in it yet: in the cold inflow of Noh's cylinder it can
 take a particle's energy below zero (-1e-9) where the viscosity switches on.  The conductivity stays off: it halves the pressure blip of a contact
 and lifts the density at Noh's centre, but smears contacts (Sod's L1 +36 %
 at 0.5).  The viscosity switch stays off: on ``best`` it brings both Sod tubes
-closer but the blast waves 15 % further from the reference.  ``sharp`` is
+closer but the blast waves 15 % further from the reference (Cullen & Dehnen's
+kind, ``sph.switch``: 21 %; no scheme takes it, docs/engine.md 7.3).  ``sharp`` is
 ``best`` with Wendland's C4 kernel at h = 1.6 spacings, a softer viscosity
 (beta 0.5, eta 0.3) and the viscosity switch (floor 0.1): closer to the
 exact solution on Noh (all three geometries), planar Sod, the blast waves
@@ -47,6 +48,7 @@ VALUES = {
         "sph.viscosity": "paper",        # Kuropatenko's, on the jump of w = r^nu u
         "sph.energy": "standard",        # eq. (4)
         "sph.conductivity": 0.0,
+        "sph.switch": "morris_monaghan",
         "sph.switch_floor": 1.0,         # no viscosity switch
         "sph.switch_decay": 0.1,
         "time.integrator": "euler",      # the explicit step, r moved with the new velocity
@@ -64,6 +66,7 @@ VALUES = {
         "sph.viscosity": "paper",
         "sph.energy": "standard",
         "sph.conductivity": 0.0,
+        "sph.switch": "morris_monaghan",
         "sph.switch_floor": 1.0,
         "sph.switch_decay": 0.1,
         "time.integrator": "leapfrog",

@@ -121,6 +121,7 @@ class SPHScheme:
         self.record = Scheme(
             nu=int(nu), kernel=names.KERNELS.code(sph.kernel), formulation=names.FORMULATIONS.code(sph.formulation),
             viscosity=names.VISCOSITIES.code(sph.viscosity), energy=names.ENERGIES.code(sph.energy),
+            switch=names.SWITCHES.code(sph.switch),
             integrator=names.INTEGRATORS.code(integrator), eos=names.EOS.code(eos.name),
             uses_energy=bool(eos.uses_energy), courant=float(courant), force_factor=float(force_factor),
             left=int(left.ghosts), right=int(right.ghosts), centre=left.name == "centre", vector=True,
@@ -200,8 +201,9 @@ class SPHScheme:
         if self.record.switch_floor >= 1.0:
             return state.s.copy()
         S = np.array([getattr(state, name) for name in STATE_ROWS])
-        Q = np.zeros((QRHO + 1, state.n))
+        Q = np.zeros((QU + 1, state.n))
         Q[QRHO] = rates.compression
+        Q[QU] = rates.du
         s = np.empty(state.n)
         fused.switch_after(tuple(self.record), float(dt), S, Q, s)
         return s

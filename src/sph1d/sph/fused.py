@@ -36,7 +36,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from sph1d.names import INTEGRATORS
+from sph1d.names import INTEGRATORS, SWITCHES
 from sph1d.sph.compatible import floor, finish, gathers, ghost_shifts, powers, shifts
 from sph1d.sph.eos import eos_rows
 from sph1d.sph.ghosts import fill_fields, fill_geometry, fill_ghosts, wall_needed, wall_reach
@@ -45,13 +45,15 @@ from sph1d.sph.layout import (
     MIRROR, NOT_ORDERED, NX, OFFSETS_NEEDED, OK, POWER_LEFT, POWER_RIGHT, QE, QEK, QEO, QU, QV, QX, QRHO, SE, SH, SP,
     SC, SM, SR, SRHO, SS, STEP_REPORT, SU, SUSPECT, TACC, TCOMP, TSIG, WALL_TOO_CLOSE, Ends, Scheme,
 )
+from sph1d.sph.indicator import divergence_and_rate
 from sph1d.sph.neighbours import offsets_needed, own_reach, spans
-from sph1d.sph.physics import checks, limits, spacing_h, switched, through_centre
+from sph1d.sph.physics import checks, indicated, limits, spacing_h, switched, through_centre
 from sph1d.sph.tiles import COMPATIBLE, SPAN_OFFSETS, TILE, kept_kernels, tile_density, tile_rates
 from sph1d.sph.variants import ENERGY, NU, specialised
 
 EULER = INTEGRATORS.code("euler")
 LEAPFROG = INTEGRATORS.code("leapfrog")
+CULLEN_DEHNEN = SWITCHES.code("cullen_dehnen")
 STEPPED = (EULER, LEAPFROG)  # the integrators the fused step does
 
 # rows of the per-tile reals and integers
@@ -146,8 +148,13 @@ def kick_drift(P, dt, S0, Q0, S1, H, lo, hi):
 @njit(cache=True, error_model="numpy")
 def switch_step(P, dt, S0, Q0, s, lo, hi):
     """The viscosity switch after the step dt into s[lo:hi], from the state S0 and rates Q0 at its start
-    (physics.switched; s = S0's where there is no switch)."""
-    if P.switch_floor < 1.0:
+    (physics.switched or, with sph.switch = cullen_dehnen, physics.indicated; s = S0's where there is no
+    switch)."""
+    if P.switch_floor < 1.0 and P.switch == CULLEN_DEHNEN:
+        for i in range(lo, hi):
+            div, rate = divergence_and_rate(S0, Q0, i, P.nu)
+            s[i] = indicated(P, S0[SS, i], div, rate, S0[SH, i], S0[SC, i], dt)
+    elif P.switch_floor < 1.0:
         for i in range(lo, hi):
             s[i] = switched(P, S0[SS, i], Q0[QRHO, i], S0[SRHO, i], S0[SH, i], S0[SC, i], dt)
     else:

@@ -39,6 +39,7 @@ Scheme = NamedTuple("Scheme", [
     ("formulation", int),  # names.FORMULATIONS code
     ("viscosity", int),  # names.VISCOSITIES code
     ("energy", int),  # names.ENERGIES code
+    ("switch", int),  # names.SWITCHES code
     ("integrator", int),  # names.INTEGRATORS code (the fused step: euler or leapfrog)
     ("eos", int),  # names.EOS code
     ("uses_energy", bool),  # False if P does not depend on E (E is then set to c^2)

@@ -43,9 +43,11 @@ Artificial viscosity (Kuropatenko, in the paper's form)::
     mu_ij = h_ij (w_i - w_j)(r_i - r_j) / (rbar_ij^nu ((r_i - r_j)^2 + eta^2 h_ij^2))
 
 with pair means c_ij, rho_ij, rbar_ij, s_ij.  s_i is each particle's
-viscosity switch (Morris & Monaghan 1997, :func:`switched`): 1 without it;
-with ``switch_floor`` < 1 it decays toward that floor where the gas is not
-compressed and rises toward 1 where it is.  The signal speed keeps the
+viscosity switch: 1 without it; with ``switch_floor`` < 1 it decays toward
+that floor where the gas is not compressed and rises toward 1 where it is
+(Morris & Monaghan 1997, :func:`switched`), or where the compression grows,
+as a shock arrives (Cullen & Dehnen 2010, :func:`indicated`, with the rate
+of div u of :mod:`sph1d.sph.indicator`).  The signal speed keeps the
 full alpha and beta, so that the time step does not depend on the switch.
 For a pair that uses the averaged
 kernel, "approaching" means that the pair's mutual density grows,
@@ -194,6 +196,27 @@ def switched(P, s, compression, rho, h, c, dt):
         return s
     target = (P.switch_floor * decay + source) / rate
     return max(target, target + (s - target) * math.exp(-rate * dt))
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def indicated(P, s, div, rate, h, c, dt):
+    """The viscosity switch s of a particle after dt (Cullen & Dehnen 2010, with c for their signal speed, as
+    SWIFT's SPHENIX takes it), from div u and its rate D(div u)/Dt (sph.indicator)::
+
+        A = max(-D(div u)/Dt, 0) where div u < 0, else 0;   s_loc = (2h)^2 A / (c^2 + (2h)^2 A)
+        s -> s_loc if s < s_loc, else s_loc + (s - s_loc) exp(-l c dt / h);   then at least s_min
+
+    (2h the kernel's support, l = ``switch_decay``, s_min = ``switch_floor``).  A rises before the
+    compression does, as a shock approaches, and is zero in a steady compression, so s decays behind a
+    shock towards s_min instead of towards an equilibrium with the compression (Morris & Monaghan).
+    """
+    if dt == 0.0:  # no time: s stays (to the bit)
+        return s
+    source = 4.0 * h * h * max(-rate, 0.0) if div < 0.0 else 0.0
+    local = source / (c * c + source) if source > 0.0 else 0.0
+    if local >= s:
+        return max(local, P.switch_floor)
+    return max(local + (s - local) * math.exp(-P.switch_decay * c / h * dt), P.switch_floor)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
