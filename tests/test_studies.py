@@ -22,11 +22,13 @@ def test_resolutions_double():
         resolutions(250, 1)
 
 
-def test_levels_side_by_side_take_one_thread_each():
+def test_levels_side_by_side_take_one_thread_each_but_the_finest_takes_the_free_cores():
     config = sph1d.load_config("blast")
-    side_by_side = level_configs(config, [250, 20000], workers=2)
-    assert [c.particles.n for c in side_by_side] == [250, 20000]
-    assert all(c.engine.threads == 1 and c.problem.compare == "none" for c in side_by_side)
+    side_by_side = level_configs(config, [250, 500, 20000], workers=2)
+    assert [c.particles.n for c in side_by_side] == [250, 500, 20000]
+    assert all(c.engine.threads == 1 and c.problem.compare == "none" for c in side_by_side[:2])
+    finest = side_by_side[-1]  # automatic at any size: the cores the others leave as they end
+    assert finest.engine.threads == 0 and finest.engine.parallel_from == 1 and finest.problem.compare == "none"
     assert all(c.engine.threads == 0 for c in level_configs(config, [250, 20000], workers=1))  # alone: automatic
     config.engine.threads = numba.config.NUMBA_NUM_THREADS
     chosen = level_configs(config, [250, 20000], workers=2)
