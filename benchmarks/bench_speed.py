@@ -57,9 +57,11 @@ config = sph1d.load_config("blast", n=n, overrides=overrides)
 simulation = sph1d.Simulation(config)
 stepper = simulation.stepper
 if engine["path"] == "fused" and not engine["vector"]:
-    if hasattr(stepper, "record"):  # the parameter record of the rebuilt engine
-        stepper.record = tuple(stepper.scheme.record._replace(vector=False))
-    else:
+    # a stepper built for the gather loops: its compiled step binds the choice when it is made
+    # (sph.variants), so changing the record of a built one changes nothing
+    try:
+        stepper = type(stepper)(simulation.scheme, n, threads=threads, vector=False)
+    except TypeError:  # before the engine rebuild: no such constructor, the flag read at each step
         stepper.vector = False
 state, rates = simulation.state, simulation.rates
 courant, force = config.time.courant, config.time.force_factor
