@@ -559,8 +559,8 @@ def spheral_noh_rows(results, spheral_size) -> list[Row]:
         comment = f"N = {n}, not Spheral's {SPHERAL_NOH['n']}: not comparable"
     elif own > theirs:
         comment = (f"{own / theirs:.1f} times Spheral's, whose set-up differs (Wendland C4 with about four particles "
-                   "per h, a viscosity of the centre, the compatible energy update); sph1d's scheme `sharp`, not run "
-                   "here, measures below it (docs/engine.md §7.2)")
+                   "per h, a viscosity of the centre, the compatible energy update); sph1d's scheme `sharp` measures "
+                   "below it (docs/engine.md §7.2; `sph1d paper --schemes best sharp` puts the two side by side)")
     else:
         comment = ""
     rows = [Row(f"{quantity}, N = {n} (Spheral's regression test)", f"LLNL Spheral: {theirs:g} (not in the paper)",
