@@ -248,3 +248,15 @@ def _spheral_noh_measure(scheme, n=100):
 def test_the_sharp_scheme_beats_best_and_spherals_number_on_noh():
     sharp, best = _spheral_noh_measure("sharp"), _spheral_noh_measure("best")
     assert sharp < 2.69 < best
+
+
+@pytest.mark.slow  # (the sharp scheme's kernel, as above)
+def test_the_implosion_scheme_cures_the_wall_heating_at_nohs_centre():
+    """Noh's sphere at N = 500, t = 0.6: the innermost shell's density, exact 64, comes to 45.9 with the
+    conductivity of ``implosion`` against 26.0 with ``sharp`` (docs/engine.md 7.4), Spheral's measure the same
+    (0.384 against 0.380)."""
+    inner = {}
+    for scheme in ("sharp", "implosion"):
+        config = sph1d.load_config("noh", nu=2, n=500, overrides=[f"sph.scheme={scheme}"])
+        inner[scheme] = sph1d.Simulation(config).run().final.rho[0]
+    assert inner["implosion"] > 40.0 and inner["sharp"] < 30.0

@@ -135,7 +135,7 @@ def test_an_unknown_scheme_names_the_field_the_value_and_the_known_ones(tmp_path
         sph1d.load_config(str(path))
     config = Config()
     config.sph.scheme = "papr"  # by assignment: caught before a run
-    with pytest.raises(ConfigError, match=r"sph.scheme = 'papr' is not one of paper, classic, best or sharp"):
+    with pytest.raises(ConfigError, match=r"sph.scheme = 'papr' is not one of paper, classic, best, sharp or implosion"):
         validate(config)
 
 

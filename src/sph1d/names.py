@@ -145,6 +145,8 @@ SCHEMES = Names("sph.scheme", {
     "best": "the best measured choices: classic with the radial viscosity",
     "sharp": "best with Wendland C4 (h = 1.6 spacings), a softer viscosity (beta 0.5, eta 0.3) and the "
              "viscosity switch (floor 0.1): sharper shocks, less robust; not yet the default",
+    "implosion": "sharp with the artificial conductivity 0.5: for implosions (Noh's centre 51 of 64 at N = 2500, "
+                 "Guderley 16 % closer); it smears contacts (Sod 37 % further, the blast waves 3.7 times)",
 })
 
 ENGINE_PATHS = Names("engine.path", {

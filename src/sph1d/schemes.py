@@ -28,7 +28,11 @@ kind, ``sph.switch``: 21 %; no scheme takes it, docs/engine.md 7.3).  ``sharp`` 
 exact solution on Noh (all three geometries), planar Sod, the blast waves
 and Guderley, worse on the spherical Sod tube, and the neighbouring
 viscosities (beta 0.25 or 1 with eta 0.3) break Guderley's reflected shock
-at the centre, so it is offered, not the default.  Write a value as the field's type (2.0, not 2, for a float).
+at the centre, so it is offered, not the default.  ``implosion`` is ``sharp`` with the
+conductivity at 0.5: at the centre of Noh's implosion the density of the innermost shells comes
+to 51 of the exact 64 at N = 2500 (27 with ``sharp``), and Guderley's reflected shock is 16 %
+closer, but contacts are smeared (planar Sod 37 % and the blast waves 3.7 times further), so it
+is a scheme for implosions only.  Write a value as the field's type (2.0, not 2, for a float).
 """
 
 DEFAULT = "best"
@@ -89,4 +93,10 @@ VALUES["sharp"] = {
     "sph.beta": 0.5,
     "sph.eta": 0.3,
     "sph.switch_floor": 0.1,
+}
+
+# implosion: sharp with the conductivity that cures the wall heating of Noh's centre (docs/engine.md, section 7.4)
+VALUES["implosion"] = {
+    **VALUES["sharp"],
+    "sph.conductivity": 0.5,
 }
