@@ -207,9 +207,9 @@ def indicated(P, s, div, rate, h, c, dt):
         s -> s_loc if s < s_loc, else s_loc + (s - s_loc) exp(-l c dt / h);   then at least s_min
 
     (2h the kernel's support, l = ``switch_decay``, s_min = ``switch_floor``).  A rises before the
-    compression does, as a shock approaches, and is zero in a steady compression, so s decays behind a
-    shock towards s_min instead of towards an equilibrium with the compression (Morris & Monaghan).
-    """
+    compression does, as a shock approaches, and is zero where the compression no longer grows, so s
+    decays behind a shock towards s_min instead of towards an equilibrium with the compression that
+    remains (Morris & Monaghan)."""
     if dt == 0.0:  # no time: s stays (to the bit)
         return s
     source = 4.0 * h * h * max(-rate, 0.0) if div < 0.0 else 0.0
