@@ -76,12 +76,12 @@ def level_configs(config: Config, ns: list[int], workers: int) -> list[Config]:
     """The configuration of each level.  Side by side (workers > 1) each run takes one thread unless told
     otherwise, but for the finest, which outlasts the others: it keeps the automatic choice, from any number
     of particles, and so takes the cores the others leave as they end (sph1d.engine.threads)."""
-    if workers == 1 or config.engine.threads != 0:
-        return [apply_overrides(config, [f"particles.n={n}", "problem.compare=none"]) for n in ns]
-    finest = max(ns)
-    return [apply_overrides(config, [f"particles.n={n}", "problem.compare=none",
-                                     *(["engine.parallel_from=1"] if n == finest else ["engine.threads=1"])])
-            for n in ns]
+    def threads(n: int) -> list[str]:
+        if workers == 1 or config.engine.threads != 0:
+            return []
+        return ["engine.parallel_from=1"] if n == max(ns) else ["engine.threads=1"]
+
+    return [apply_overrides(config, [f"particles.n={n}", "problem.compare=none", *threads(n)]) for n in ns]
 
 
 def run_one(config: Config) -> RunSummary:
